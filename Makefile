@@ -18,20 +18,17 @@ venv: .venv/.installed
 	.venv/bin/pip install --quiet -r requirements.txt
 	touch $@
 
-# The companion FMUs' libraries (fmus/*) link the crate without its feature gearbox-fmu; each is
-# built on its own so that cargo does not unify that feature into them, and before the
-# workspace, so the gearbox's own libplanetary_gearbox.so (feature on) is the last one built.
-COMPANIONS := DcMotor:dc_motor MagneticBrake:magnetic_brake
+# The three FMU libraries (the gearbox at the top level, the companions under fmus/) in one
+# command: each is its own crate, so none carries another's fmi2* symbols.
+COMPANIONS := DcMotor MagneticBrake
 
 build:
-	$(CARGO) build --release -p dc_motor
-	$(CARGO) build --release -p magnetic_brake
-	$(CARGO) build --release --workspace --exclude dc_motor --exclude magnetic_brake
+	$(CARGO) build --release --workspace
 
 # Cargo has no post-build hook: the packager is its own step (fmu/packager).
 fmu: build
 	$(CARGO) run --release --quiet -p fmu_packager -- --model PlanetaryGearbox --target-dir $(TARGET_DIR)/release --out fmu --documentation docs/img
-	$(foreach c,$(COMPANIONS),$(CARGO) run --release --quiet -p fmu_packager -- --model $(firstword $(subst :, ,$(c))) --target-dir $(TARGET_DIR)/release --out fmu &&) true
+	$(foreach c,$(COMPANIONS),$(CARGO) run --release --quiet -p fmu_packager -- --model $(c) --target-dir $(TARGET_DIR)/release --out fmu &&) true
 
 # systems/drivetrain.ssp: motor, gearbox and brake as one SSP at the paper's operating point
 # (docs/coupling.md); built from the FMUs, like them a build output.

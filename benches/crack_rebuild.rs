@@ -6,10 +6,10 @@
 //! `cargo bench --bench crack_rebuild`
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Model, ModelOptions};
-use planetary_gearbox::geometry::stage_geometry;
-use planetary_gearbox::stiffness::{cracked_table, stage_tables, Fidelity};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Model, ModelOptions};
+use gearbox_model::geometry::stage_geometry;
+use gearbox_model::stiffness::{cracked_table, stage_tables, Fidelity};
 
 fn rebuild(c: &mut Criterion) {
     let d = GearboxDescription::paper();

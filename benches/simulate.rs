@@ -6,8 +6,8 @@
 //! Run: `cargo bench --bench simulate` (about 30 s).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Fidelity, Inputs, Model, ModelOptions};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Fidelity, Inputs, Model, ModelOptions};
 use std::hint::black_box;
 use std::time::Duration;
 

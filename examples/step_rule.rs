@@ -4,8 +4,8 @@
 //!
 //! Run: `cargo run --release --example step_rule`.
 
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Fidelity, Model, ModelOptions};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Fidelity, Model, ModelOptions};
 
 fn main() {
     let desc = GearboxDescription::paper();

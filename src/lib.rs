@@ -1,15 +1,20 @@
-//! Dynamic model of a planetary gearbox with a tooth-root crack on a sun tooth.
-//!
-//! The data flows one way, one module per step:
-//! [`description`] (the TOML gearbox) -> [`geometry`] (involutes, contact ratios, phasing) ->
-//! [`stiffness`] (potential-energy mesh stiffness, the crack, tables) -> [`dynamics`] (lumped
-//! model, stepping, outputs) -> [`modes`] (modal analysis) and [`fmi`] (the FMI 2.0 C API, the
-//! only `unsafe` code).
+//! PlanetaryGearbox.fmu: the gearbox model (crate `gearbox_model`) behind the FMI model trait
+//! (crate `fmi2`), its variable table generated from `modelDescription/PlanetaryGearbox.xml`, and
+//! its C entry points. The `gearbox` command (src/bin) uses the model directly.
 
-pub mod companions;
-pub mod description;
-pub mod dynamics;
-pub mod fmi;
-pub mod geometry;
-pub mod modes;
-pub mod stiffness;
+#![deny(unsafe_code)]
+
+mod fmu;
+
+pub use fmu::{GearboxFmu, GearboxState};
+
+/// The tables build.rs generates from `modelDescription/PlanetaryGearbox.xml`.
+pub mod model_description {
+    use fmi2::variables::*;
+    include!(concat!(env!("OUT_DIR"), "/PlanetaryGearbox.rs"));
+}
+
+/// The FMI 2.0 functions of PlanetaryGearbox.fmu (`fmi2Instantiate`, `fmi2DoStep`, ...).
+pub mod c_api {
+    fmi2::export_fmi2!(crate::GearboxFmu);
+}

@@ -198,7 +198,7 @@ fn a_gearbox_file_is_read() {
     let dir = std::env::temp_dir().join(format!("gearbox-cli-toml-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("paper.toml");
-    let text = planetary_gearbox::description::GearboxDescription::paper().to_toml_string();
+    let text = gearbox_model::description::GearboxDescription::paper().to_toml_string();
     std::fs::write(&path, text).unwrap();
     let (ok, from_file, err) = run(&["modes", path.to_str().unwrap()]);
     assert!(ok, "{err}");

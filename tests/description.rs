@@ -1,7 +1,7 @@
 //! Every rejection rule of the gearbox description, broken once each, and the round trips.
 //! A rule that stopped firing, or fired on the wrong field, fails here.
 
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
 
 /// Applies `edit` to the paper gearbox and expects a rejection naming `field`.
 fn rejects(field: &str, edit: impl FnOnce(&mut GearboxDescription)) {

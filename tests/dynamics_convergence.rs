@@ -36,7 +36,7 @@ fn amplitudes(freqs: &[f64], divide: &[f64]) -> Vec<(Vec<f64>, Vec<f64>)> {
 
 #[test]
 fn carrier_lines_converge_when_the_internal_step_is_halved() {
-    let desc = planetary_gearbox::description::GearboxDescription::paper();
+    let desc = gearbox_model::description::GearboxDescription::paper();
     let s1 = &desc.stages[0];
     let f_r = INPUT_HZ;
     let f_c = f_r * f64::from(s1.sun_teeth) / f64::from(s1.sun_teeth + s1.ring_teeth);

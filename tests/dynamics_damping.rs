@@ -6,8 +6,8 @@
 mod dynamics_common;
 
 use dynamics_common::{inputs, STEP};
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Model, ModelOptions, StepError, STEP_SAFETY};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Model, ModelOptions, StepError, STEP_SAFETY};
 
 fn damped(z: f64) -> Model {
     let mut d = GearboxDescription::paper();

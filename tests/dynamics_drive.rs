@@ -5,8 +5,8 @@
 
 mod dynamics_common;
 use dynamics_common::*;
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Drive, Inputs, Model, ModelOptions};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Drive, Inputs, Model, ModelOptions};
 
 fn torque_model() -> Model {
     let options = ModelOptions {

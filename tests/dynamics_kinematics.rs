@@ -2,8 +2,8 @@
 //! follow the tooth-count ratios, and at steady state the output torque is the input torque
 //! times the speed-reduction ratio (no friction in the model: power in = power out on average).
 
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Inputs, Model, ModelOptions};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Inputs, Model, ModelOptions};
 use std::f64::consts::PI;
 
 /// 30 Hz input, as in the paper.

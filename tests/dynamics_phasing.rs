@@ -5,7 +5,7 @@
 
 mod dynamics_common;
 use dynamics_common::*;
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
 use std::f64::consts::PI;
 
 /// Samples per mesh cycle of stage 1.

@@ -13,7 +13,7 @@
 
 mod dynamics_common;
 use dynamics_common::*;
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
 
 struct Freqs {
     f_m1: f64,
@@ -24,7 +24,7 @@ struct Freqs {
 fn freqs() -> Freqs {
     let d = GearboxDescription::paper();
     let (s1, s2) = (&d.stages[0], &d.stages[1]);
-    let ratio = |s: &planetary_gearbox::description::Stage| {
+    let ratio = |s: &gearbox_model::description::Stage| {
         f64::from(s.sun_teeth) / f64::from(s.sun_teeth + s.ring_teeth)
     };
     let f_c1 = INPUT_HZ * ratio(s1);

@@ -2,8 +2,8 @@
 
 mod dynamics_common;
 use dynamics_common::*;
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Drive, Inputs, Model, ModelOptions, State, StepError};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Drive, Inputs, Model, ModelOptions, State, StepError};
 
 /// Damping off everywhere, brake off, torque drive with no torque: a free system.
 fn free_model(step_fraction: f64) -> Model {

@@ -4,9 +4,9 @@
 
 mod fmi_common;
 
+use fmi2::types::*;
 use fmi_common::*;
-use planetary_gearbox::fmi::types::*;
-use planetary_gearbox::fmi::*;
+use planetary_gearbox::c_api::*;
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 

@@ -5,12 +5,12 @@
 
 mod fmi_common;
 
+use fmi2::entry;
+use fmi2::model::ResourceDir;
+use fmi2::types::*;
+use fmi2::variables::*;
+use fmi2::FmuModel;
 use fmi_common::{callbacks, Log, ERROR, OK};
-use planetary_gearbox::fmi::entry;
-use planetary_gearbox::fmi::model::ResourceDir;
-use planetary_gearbox::fmi::types::*;
-use planetary_gearbox::fmi::variables::*;
-use planetary_gearbox::fmi::FmuModel;
 use std::ffi::CString;
 
 struct Toy {
@@ -179,7 +179,7 @@ fn a_state_of_one_fmu_is_refused_by_another() {
         let _ = &gearbox_log;
         let mut s2: fmi2FMUstate = std::ptr::null_mut();
         assert_eq!(
-            planetary_gearbox::fmi::fmi2DeSerializeFMUstate(
+            planetary_gearbox::c_api::fmi2DeSerializeFMUstate(
                 g.c,
                 bytes.as_ptr().cast(),
                 size,

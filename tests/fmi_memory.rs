@@ -25,11 +25,11 @@ fn a_thousand_instantiate_free_cycles_do_not_leak() {
         assert_eq!(fmu.step(0.0, H), OK);
         let mut state = std::ptr::null_mut();
         assert_eq!(
-            unsafe { planetary_gearbox::fmi::fmi2GetFMUstate(fmu.c, &mut state) },
+            unsafe { planetary_gearbox::c_api::fmi2GetFMUstate(fmu.c, &mut state) },
             OK
         );
         assert_eq!(
-            unsafe { planetary_gearbox::fmi::fmi2FreeFMUstate(fmu.c, &mut state) },
+            unsafe { planetary_gearbox::c_api::fmi2FreeFMUstate(fmu.c, &mut state) },
             OK
         );
     };

@@ -1,13 +1,13 @@
 //! Where the gearbox comes from: resources/gearbox.toml under a resourceLocation URI (spaces and
 //! %-escapes), gearbox_file as a path or a file:// URI, and errors naming the file and the field.
-//! Also: the model description in the binary carries the binary's GUID, and `unsafe` appears
-//! only under src/fmi/.
+//! Also: the model description in the binary carries the binary's GUID, `unsafe` appears only in
+//! the fmi2 crate, and every other crate root denies or forbids it.
 
 mod fmi_common;
 
 use fmi_common::*;
-use planetary_gearbox::description::GearboxDescription;
-use planetary_gearbox::fmi::gearbox::description::MODEL_DESCRIPTION_XML;
+use gearbox_model::description::GearboxDescription;
+use planetary_gearbox::model_description::MODEL_DESCRIPTION_XML;
 use std::path::{Path, PathBuf};
 
 /// A fresh folder under the system temp dir, with a space and a '%' in its name.
@@ -86,7 +86,7 @@ fn exit_error(gearbox_file: &str, resources: Option<&str>) -> String {
     let m = fmu.last(ERROR).unwrap();
     // The instance is in the error state; reset brings it back.
     assert_eq!(fmu.step(0.0, H), ERROR);
-    assert_eq!(unsafe { planetary_gearbox::fmi::fmi2Reset(fmu.c) }, OK);
+    assert_eq!(unsafe { planetary_gearbox::c_api::fmi2Reset(fmu.c) }, OK);
     m
 }
 
@@ -140,7 +140,7 @@ fn the_model_description_in_the_binary_carries_its_guid() {
         "the GUID is generated, not written by hand"
     );
     // Every variable of the source is in the generated table, by name and value reference.
-    for v in planetary_gearbox::fmi::gearbox::description::VARIABLES {
+    for v in planetary_gearbox::model_description::VARIABLES {
         let needle = format!(
             "name=\"{}\" valueReference=\"{}\"",
             v.name, v.value_reference
@@ -150,7 +150,7 @@ fn the_model_description_in_the_binary_carries_its_guid() {
 }
 
 #[test]
-fn unsafe_code_lives_only_in_src_fmi() {
+fn unsafe_code_lives_only_in_the_fmi2_crate() {
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
         for e in std::fs::read_dir(dir).unwrap() {
             let p = e.unwrap().path();
@@ -163,8 +163,18 @@ fn unsafe_code_lives_only_in_src_fmi() {
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = Vec::new();
-    walk(&root.join("src"), &mut files);
-    let fmi = root.join("src/fmi");
+    for dir in [
+        "src",
+        "crates/model/src",
+        "crates/fmi2_build/src",
+        "fmus/dc_motor/src",
+        "fmus/magnetic_brake/src",
+        "fmu/packager/src",
+    ] {
+        walk(&root.join(dir), &mut files);
+    }
+    assert!(files.len() > 30, "the walk found the sources");
+    let fmi = root.join("crates/fmi2/src");
     let offenders: Vec<_> = files
         .iter()
         .filter(|p| !p.starts_with(&fmi))
@@ -178,6 +188,25 @@ fn unsafe_code_lives_only_in_src_fmi() {
         .collect();
     assert!(
         offenders.is_empty(),
-        "unsafe outside src/fmi: {offenders:?}"
+        "unsafe outside crates/fmi2: {offenders:?}"
     );
+}
+
+#[test]
+fn every_crate_root_but_fmi2_refuses_unsafe_code() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (file, attribute) in [
+        ("crates/model/src/lib.rs", "#![forbid(unsafe_code)]"),
+        ("crates/fmi2_build/src/lib.rs", "#![forbid(unsafe_code)]"),
+        ("fmu/packager/src/main.rs", "#![forbid(unsafe_code)]"),
+        ("src/bin/gearbox.rs", "#![forbid(unsafe_code)]"),
+        // The FMU crates expand fmi2's export macro (whose unsafe the lint does not report at
+        // the call site, being another crate's macro), so they deny rather than forbid.
+        ("src/lib.rs", "#![deny(unsafe_code)]"),
+        ("fmus/dc_motor/src/lib.rs", "#![deny(unsafe_code)]"),
+        ("fmus/magnetic_brake/src/lib.rs", "#![deny(unsafe_code)]"),
+    ] {
+        let text = std::fs::read_to_string(root.join(file)).unwrap();
+        assert!(text.contains(attribute), "{file} lacks {attribute}");
+    }
 }

@@ -2,8 +2,8 @@
 //! independent construction through the pitch points, the assembly condition, and every
 //! rejection rule of `geometry` broken once.
 
-use planetary_gearbox::description::GearboxDescription;
-use planetary_gearbox::geometry::{involute::inv, stage_geometry};
+use gearbox_model::description::GearboxDescription;
+use gearbox_model::geometry::{involute::inv, stage_geometry};
 use std::f64::consts::PI;
 
 #[test]

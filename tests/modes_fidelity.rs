@@ -3,9 +3,9 @@
 //! Courant-Fischer min-max principle no natural frequency can rise: with the same mass matrix and
 //! K_flexible <= K_rigid, the k-th frequency of the flexible model is at most the rigid one's.
 
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Fidelity, Model, ModelOptions};
-use planetary_gearbox::modes::natural_modes;
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Fidelity, Model, ModelOptions};
+use gearbox_model::modes::natural_modes;
 
 fn frequencies(fidelity: Fidelity) -> Vec<f64> {
     let options = ModelOptions {

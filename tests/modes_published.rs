@@ -19,10 +19,10 @@
 //! published type and multiplicity: rotational single, translational pairs, planet modes
 //! N - 3 times repeated (Lin & Parker's theorem).
 
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Model, ModelOptions};
-use planetary_gearbox::geometry::stage_geometry;
-use planetary_gearbox::modes::{natural_modes, Mode, ModeKind};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Model, ModelOptions};
+use gearbox_model::geometry::stage_geometry;
+use gearbox_model::modes::{natural_modes, Mode, ModeKind};
 use std::path::Path;
 
 /// The published frequencies of one planet count, Hz, by type (each distinct frequency once).

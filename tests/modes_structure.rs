@@ -4,9 +4,9 @@
 //! The modal analysis must find exactly that structure, for N = 3, 4 and 5, on a stage whose
 //! tooth counts assemble for all three (sun 40, planet 20, ring 80: 120 is divisible by 3, 4, 5).
 
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Model, ModelOptions};
-use planetary_gearbox::modes::{natural_modes, ModeKind};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Model, ModelOptions};
+use gearbox_model::modes::{natural_modes, ModeKind};
 
 fn single_stage(planets: u32) -> GearboxDescription {
     let mut d = GearboxDescription::paper();

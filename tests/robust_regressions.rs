@@ -6,10 +6,10 @@
 
 mod fmi_common;
 
+use fmi2::state_bytes;
+use fmi2::types::fmi2FMUstate;
 use fmi_common::*;
-use planetary_gearbox::fmi::state_bytes;
-use planetary_gearbox::fmi::types::fmi2FMUstate;
-use planetary_gearbox::fmi::*;
+use planetary_gearbox::c_api::*;
 
 /// Deserializes and sets the state; returns the two statuses.
 fn restore(fmu: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2Status) {
@@ -30,7 +30,7 @@ fn restore(fmu: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2Status) {
 /// not against a state edited on purpose, and nothing behind it checks that the decoded
 /// snapshot is consistent: a state taken before initialization (no model) with its mode byte
 /// changed to StepComplete deserializes and is set with fmi2OK; the next fmi2DoStep then
-/// panics on `self.model.as_mut().expect("built in step mode")` (src/fmi/instance.rs), which
+/// panics on `self.model.as_mut().expect("built in step mode")` (crates/fmi2/src/instance.rs), which
 /// the panic boundary turns into fmi2Error "internal error (caught panic)".
 /// Fixed: `Instance::restore` checks the snapshot (a model state in the step modes, every
 /// value's kind against the variable table, the model state's dimensions) and refuses it with a
@@ -41,7 +41,7 @@ fn edited_state_with_step_mode_but_no_model_is_refused_not_panicking() {
     let bytes = serialized_state(&a);
     let payload = state_bytes::unwrap(GUID, &bytes).expect("our own bytes");
     // Snapshot's first field is the mode, a u32 variant index in bincode: 0 Instantiated,
-    // 2 StepComplete (src/fmi/mode.rs order).
+    // 2 StepComplete (crates/fmi2/src/mode.rs order).
     assert_eq!(&payload[..4], &0u32.to_le_bytes(), "layout assumption");
     let mut edited = payload.to_vec();
     edited[..4].copy_from_slice(&2u32.to_le_bytes());

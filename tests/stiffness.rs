@@ -1,9 +1,9 @@
 //! Mesh stiffness of the paper gearbox: against ISO 6336-1, the crack's effect, the single and
 //! double contact pattern, the fidelity rule and the lumped overrides.
 
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::geometry::{stage_geometry, StageGeometry};
-use planetary_gearbox::stiffness::{
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::geometry::{stage_geometry, StageGeometry};
+use gearbox_model::stiffness::{
     cracked_table, max_crack_depth, max_mesh_stiffness, mean_mesh_stiffness, min_mesh_stiffness,
     stage_tables, CrackPath, Fidelity, FoundationFit, PairTable, StageTables,
 };

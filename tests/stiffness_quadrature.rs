@@ -3,9 +3,9 @@
 //! integrated exactly, piece by piece between the crack's steps), the number of samples of a
 //! pair table and the number of slices across the width.
 
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::geometry::stage_geometry;
-use planetary_gearbox::stiffness::{
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::geometry::stage_geometry;
+use gearbox_model::stiffness::{
     mean_mesh_stiffness, stage_tables_with, Fidelity, StageTables, TableOptions,
 };
 

@@ -2,9 +2,9 @@
 //! `cargo test --release --test stiffness_report -- --nocapture`. The checks are only that the
 //! figures are ordered as physics demands; the quantitative checks are in tests/stiffness.rs.
 
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::geometry::stage_geometry;
-use planetary_gearbox::stiffness::{
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::geometry::stage_geometry;
+use gearbox_model::stiffness::{
     cracked_table, max_crack_depth, max_mesh_stiffness, mean_mesh_stiffness, min_mesh_stiffness,
     stage_tables, Fidelity,
 };

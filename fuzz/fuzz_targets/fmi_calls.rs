@@ -17,10 +17,10 @@
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
 use planetary_gearbox::description::GearboxDescription;
-use planetary_gearbox::fmi::gearbox::description::GUID;
-use planetary_gearbox::fmi::state_bytes;
-use planetary_gearbox::fmi::types::*;
-use planetary_gearbox::fmi::*;
+use planetary_gearbox::model_description::GUID;
+use fmi2::state_bytes;
+use fmi2::types::*;
+use planetary_gearbox::c_api::*;
 use std::ffi::{c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -231,7 +231,7 @@ enum Str {
 /// Paths that are not plain files (devices, /proc, FIFOs) are kept away from gearbox_file:
 /// /dev/zero is a known hang (docs/robustness.md, finding F1) and would stall the fuzzer.
 fn harmless(s: String) -> String {
-    let Ok(path) = planetary_gearbox::fmi::uri::path_or_uri(&s) else {
+    let Ok(path) = fmi2::uri::path_or_uri(&s) else {
         return s;
     };
     let path = if path.is_absolute() {

@@ -2,10 +2,12 @@
 //!
 //! Units at this edge: rpm, mm, Hz, N.m; SI inside.
 
+#![forbid(unsafe_code)]
+
 use clap::{Parser, Subcommand, ValueEnum};
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Drive, Fidelity, Inputs, Model, ModelOptions, Outputs};
-use planetary_gearbox::modes::natural_modes;
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Drive, Fidelity, Inputs, Model, ModelOptions, Outputs};
+use gearbox_model::modes::natural_modes;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -17,8 +19,8 @@ const DEFAULT_INPUT_RPM: f64 = 1800.0;
 /// command line, the FMU and the study share one assumed load (the paper gives none): 10 N.m on
 /// the stage-1 sun times the overall ratio, 274.29 N.m.
 fn default_load_nm() -> f64 {
-    use planetary_gearbox::fmi::gearbox::description::VARIABLES;
-    use planetary_gearbox::fmi::variables::Start;
+    use fmi2::variables::Start;
+    use planetary_gearbox::model_description::VARIABLES;
     VARIABLES
         .iter()
         .find(|v| v.name == "load_torque")
@@ -317,7 +319,7 @@ fn print_modes(
     o: &mut impl Write,
     a: &ModesArgs,
     desc: &GearboxDescription,
-    modes: &[planetary_gearbox::modes::Mode],
+    modes: &[gearbox_model::modes::Mode],
 ) -> std::io::Result<()> {
     if a.json {
         let text = serde_json::to_string_pretty(modes).map_err(std::io::Error::other)?;

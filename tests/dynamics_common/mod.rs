@@ -1,8 +1,8 @@
 //! Helpers shared by the dynamics tests: running the model and amplitude spectra.
 #![allow(dead_code)]
 
-use planetary_gearbox::description::{CrackLevel, GearboxDescription};
-use planetary_gearbox::dynamics::{Inputs, Model, ModelOptions, Outputs};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Inputs, Model, ModelOptions, Outputs};
 use rustfft::{num_complex::Complex, FftPlanner};
 use std::f64::consts::PI;
 

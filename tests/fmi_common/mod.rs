@@ -2,10 +2,10 @@
 //! that records every message.
 #![allow(dead_code)]
 
-pub use planetary_gearbox::fmi::gearbox::description::{vr, GUID};
-use planetary_gearbox::fmi::types::*;
-pub use planetary_gearbox::fmi::types::{fmi2Component, fmi2Status};
-use planetary_gearbox::fmi::*;
+use fmi2::types::*;
+pub use fmi2::types::{fmi2Component, fmi2Status};
+use planetary_gearbox::c_api::*;
+pub use planetary_gearbox::model_description::{vr, GUID};
 use std::ffi::{c_void, CStr, CString};
 use std::sync::Mutex;
 

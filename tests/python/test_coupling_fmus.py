@@ -1,8 +1,8 @@
 """The companion FMUs (DcMotor.fmu, MagneticBrake.fmu) as packages: they pass fmpy's validation,
 declare min and max on every parameter and input, keep the promises of their capability flags
 (FMU state get/set/serialize, variable communication steps), and each shared library exports
-exactly one set of fmi2 functions, its own model's (not the gearbox's too: the gearbox's exports
-are behind the planetary_gearbox feature gearbox-fmu, off in fmus/*)."""
+exactly one set of fmi2 functions, its own model's (each FMU is a crate of its own under fmus/,
+and none depends on the gearbox's crate)."""
 
 from __future__ import annotations
 

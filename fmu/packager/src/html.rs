@@ -1,7 +1,7 @@
 //! documentation/index.html: what the FMU models and its variables, from the same generated table
 //! as the binary.
 
-use planetary_gearbox::fmi::variables::{Start, Variable};
+use fmi2_build::Var;
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -10,17 +10,23 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn number(x: Option<f64>) -> String {
-    x.map(|x| format!("{x}")).unwrap_or_default()
+/// A number as the XML gives it, printed the way Rust prints the f64 (so 6.283185307179586 and
+/// 1e-3 read the same in every FMU's page).
+fn number(x: &Option<String>) -> String {
+    x.as_deref()
+        .map(|x| {
+            x.parse::<f64>()
+                .map_or_else(|_| x.to_string(), |f| format!("{f}"))
+        })
+        .unwrap_or_default()
 }
 
-fn start(v: &Variable) -> String {
-    match v.start {
-        Start::None => String::new(),
-        Start::Real(x) => format!("{x}"),
-        Start::Integer(i) => format!("{i}"),
-        Start::Boolean(b) => format!("{b}"),
-        Start::String(s) => format!("\"{s}\""),
+fn start(v: &Var) -> String {
+    match (v.kind.as_str(), &v.start) {
+        (_, None) => String::new(),
+        ("String", Some(s)) => format!("\"{s}\""),
+        ("Boolean", Some(s)) => (s == "true" || s == "1").to_string(),
+        _ => number(&v.start),
     }
 }
 
@@ -40,26 +46,21 @@ between steps. The gearbox itself is read from <code>gearbox_file</code> (TOML),
 <code>resources/gearbox.toml</code>, the paper's gearbox.</p>
 <p>Default experiment: 0 to 1.1 s with communication steps of 1/10240 s (the rig's sampling rate)."#;
 
-pub fn index(
-    identifier: &str,
-    summary: &str,
-    variables: &[Variable],
-    pictures: &[String],
-) -> String {
+pub fn index(identifier: &str, summary: &str, variables: &[Var], pictures: &[String]) -> String {
     let mut rows = String::new();
     for v in variables {
         rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}, {:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            escape(v.name),
-            v.value_reference,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}, {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(&v.name),
+            v.vr,
             v.causality,
             v.variability,
             v.kind,
-            escape(v.unit),
-            start(v),
-            number(v.min),
-            number(v.max),
-            escape(v.description)
+            escape(&v.unit),
+            escape(&start(v)),
+            number(&v.min),
+            number(&v.max),
+            escape(&v.description)
         ));
     }
     let figures: String = pictures

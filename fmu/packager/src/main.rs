@@ -5,11 +5,13 @@
 //! the gearbox, any documentation/*.png found in --documentation. Entries carry a fixed
 //! timestamp, so the same inputs give the same bytes.
 
+#![forbid(unsafe_code)]
+
 mod html;
 
 use clap::Parser;
-use planetary_gearbox::description::GearboxDescription;
-use planetary_gearbox::fmi::variables::Variable;
+use fmi2_build::ModelDescription;
+use gearbox_model::description::GearboxDescription;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -21,7 +23,7 @@ struct Args {
     /// Model identifier: PlanetaryGearbox, DcMotor or MagneticBrake.
     #[arg(long, default_value = "PlanetaryGearbox")]
     model: String,
-    /// Cargo's output folder holding libplanetary_gearbox.so (e.g. target/release).
+    /// Cargo's output folder holding the FMUs' libraries (e.g. target/release).
     #[arg(long)]
     target_dir: PathBuf,
     /// Folder the .fmu is written to.
@@ -56,45 +58,37 @@ fn pictures(dir: &Path) -> Result<Vec<PathBuf>, String> {
     Ok(out)
 }
 
-/// What the packager needs of one model: its generated tables and where cargo puts its library.
+/// What the packager needs of one model: its model description and where cargo puts its library.
 struct Model {
-    identifier: &'static str,
-    guid: &'static str,
-    xml: &'static str,
-    variables: &'static [Variable],
+    description: ModelDescription,
     library: &'static str,
     summary: &'static str,
     /// The gearbox ships its default description and the study's pictures.
     is_gearbox: bool,
 }
 
+/// The workspace's root, where each FMU's model description lies (fixed at build time: the
+/// packager runs from the workspace).
+const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+
 fn model(name: &str) -> Result<Model, String> {
-    use planetary_gearbox::companions::{dc_motor, magnetic_brake};
-    use planetary_gearbox::fmi::gearbox::description as gearbox;
+    let description =
+        |file: &str| fmi2_build::read(&Path::new(WORKSPACE).join(file)).map_err(|e| e.to_string());
     match name {
         "PlanetaryGearbox" => Ok(Model {
-            identifier: gearbox::MODEL_IDENTIFIER,
-            guid: gearbox::GUID,
-            xml: gearbox::MODEL_DESCRIPTION_XML,
-            variables: gearbox::VARIABLES,
+            description: description("modelDescription/PlanetaryGearbox.xml")?,
             library: "libplanetary_gearbox.so",
             summary: html::GEARBOX_SUMMARY,
             is_gearbox: true,
         }),
         "DcMotor" => Ok(Model {
-            identifier: dc_motor::description::MODEL_IDENTIFIER,
-            guid: dc_motor::description::GUID,
-            xml: dc_motor::description::MODEL_DESCRIPTION_XML,
-            variables: dc_motor::description::VARIABLES,
+            description: description("fmus/dc_motor/modelDescription/DcMotor.xml")?,
             library: "libdc_motor.so",
             summary: "A DC motor (armature circuit, rotor, flexible coupling to the driven shaft, optional PI speed control) that drives the gearbox: it receives the shaft speed and returns the coupling torque.",
             is_gearbox: false,
         }),
         "MagneticBrake" => Ok(Model {
-            identifier: magnetic_brake::description::MODEL_IDENTIFIER,
-            guid: magnetic_brake::description::GUID,
-            xml: magnetic_brake::description::MODEL_DESCRIPTION_XML,
-            variables: magnetic_brake::description::VARIABLES,
+            description: description("fmus/magnetic_brake/modelDescription/MagneticBrake.xml")?,
             library: "libmagnetic_brake.so",
             summary: "An eddy-current (magnetic) brake that loads the gearbox's output shaft: it receives the shaft speed and returns the braking torque.",
             is_gearbox: false,
@@ -114,11 +108,11 @@ fn run(args: &Args) -> Result<(), String> {
             so_path.display()
         )
     })?;
-    if !contains(&so, m.guid.as_bytes()) {
+    if !contains(&so, m.description.guid.as_bytes()) {
         return Err(format!(
             "{} does not contain the GUID {} of modelDescription.xml: the binary is stale, rebuild it",
             so_path.display(),
-            m.guid
+            m.description.guid
         ));
     }
     let pngs = if m.is_gearbox {
@@ -135,11 +129,20 @@ fn run(args: &Args) -> Result<(), String> {
                 .into_owned()
         })
         .collect();
-    let index = html::index(m.identifier, m.summary, m.variables, &names);
+    let index = html::index(
+        &m.description.model_identifier,
+        m.summary,
+        &m.description.variables,
+        &names,
+    );
 
     fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
-    let fmu_path = args.out.join(format!("{}.fmu", m.identifier));
-    let tmp_path = args.out.join(format!(".{}.fmu.partial", m.identifier));
+    let fmu_path = args
+        .out
+        .join(format!("{}.fmu", m.description.model_identifier));
+    let tmp_path = args
+        .out
+        .join(format!(".{}.fmu.partial", m.description.model_identifier));
     let file = fs::File::create(&tmp_path).map_err(|e| format!("{}: {e}", tmp_path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = SimpleFileOptions::default()
@@ -151,8 +154,12 @@ fn run(args: &Args) -> Result<(), String> {
             .and_then(|_| zip.write_all(data).map_err(Into::into))
             .map_err(|e| format!("{}: {name}: {e}", tmp_path.display()))
     };
-    add("modelDescription.xml", m.xml.as_bytes(), 0o644)?;
-    add(&format!("binaries/linux64/{}.so", m.identifier), &so, 0o755)?;
+    add("modelDescription.xml", m.description.xml.as_bytes(), 0o644)?;
+    add(
+        &format!("binaries/linux64/{}.so", m.description.model_identifier),
+        &so,
+        0o755,
+    )?;
     if m.is_gearbox {
         let gearbox = GearboxDescription::paper().to_toml_string();
         add("resources/gearbox.toml", gearbox.as_bytes(), 0o644)?;
@@ -165,6 +172,6 @@ fn run(args: &Args) -> Result<(), String> {
     zip.finish()
         .map_err(|e| format!("{}: {e}", tmp_path.display()))?;
     fs::rename(&tmp_path, &fmu_path).map_err(|e| format!("{}: {e}", fmu_path.display()))?;
-    println!("wrote {} (GUID {})", fmu_path.display(), m.guid);
+    println!("wrote {} (GUID {})", fmu_path.display(), m.description.guid);
     Ok(())
 }

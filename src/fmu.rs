@@ -1,20 +1,12 @@
-//! The gearbox as an FMU model: `dynamics::Model` behind the `FmuModel` trait, its variable table
-//! generated from `modelDescription/PlanetaryGearbox.xml`, and its C entry points.
+//! The gearbox as an FMU model: `gearbox_model::dynamics::Model` behind the `FmuModel` trait.
 
-use super::model::{FmuModel, ResourceDir};
-use super::uri;
-use super::variables::Values;
-use crate::description::{CrackLevel, GearboxDescription};
-use crate::dynamics::{Drive, Fidelity, Inputs, Model, ModelOptions, Outputs, State};
+use crate::model_description::{vr, VARIABLES};
+use fmi2::uri;
+use fmi2::variables::Values;
+use fmi2::{FmuModel, ResourceDir};
+use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::dynamics::{Drive, Fidelity, Inputs, Model, ModelOptions, Outputs, State};
 use serde::{Deserialize, Serialize};
-
-/// The tables build.rs generates from `modelDescription/PlanetaryGearbox.xml`.
-pub mod description {
-    use crate::fmi::variables::*;
-    include!(concat!(env!("OUT_DIR"), "/PlanetaryGearbox.rs"));
-}
-
-use description::{vr, VARIABLES};
 
 /// The gearbox model with its state, inputs and outputs of the current step.
 pub struct GearboxFmu {
@@ -107,10 +99,10 @@ fn write_outputs(out: &Outputs, values: &mut Values) {
 }
 
 impl FmuModel for GearboxFmu {
-    const MODEL_IDENTIFIER: &'static str = description::MODEL_IDENTIFIER;
-    const GUID: &'static str = description::GUID;
-    const VARIABLES: &'static [super::variables::Variable] = description::VARIABLES;
-    const LOG_CATEGORIES: &'static [&'static str] = description::LOG_CATEGORIES;
+    const MODEL_IDENTIFIER: &'static str = crate::model_description::MODEL_IDENTIFIER;
+    const GUID: &'static str = crate::model_description::GUID;
+    const VARIABLES: &'static [fmi2::variables::Variable] = crate::model_description::VARIABLES;
+    const LOG_CATEGORIES: &'static [&'static str] = crate::model_description::LOG_CATEGORIES;
     type State = GearboxState;
 
     fn build(values: &Values, resources: &ResourceDir) -> Result<Self, String> {
@@ -222,11 +214,4 @@ impl FmuModel for GearboxFmu {
         }
         Ok(())
     }
-}
-
-/// The C entry points of PlanetaryGearbox.so (feature `gearbox-fmu`, on by default; off in the
-/// companion FMUs' crates, whose libraries export their own model's entry points).
-pub mod c_api {
-    #[cfg(feature = "gearbox-fmu")]
-    crate::export_fmi2!(super::GearboxFmu);
 }

@@ -92,6 +92,16 @@ impl Values {
         }
     }
 
+    /// The start values with some replaced, as a master would set them before initialization:
+    /// `None` when a value reference is not in the table.
+    pub fn start_with(table: &[Variable], changes: &[(u32, Value)]) -> Option<Values> {
+        let mut v = Values::start(table);
+        for (vr, x) in changes {
+            v.values[Values::index(table, *vr)?] = x.clone();
+        }
+        Some(v)
+    }
+
     /// Position of a value reference in the table.
     pub fn index(table: &[Variable], vr: u32) -> Option<usize> {
         table.iter().position(|v| v.value_reference == vr)

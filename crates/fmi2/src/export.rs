@@ -5,18 +5,18 @@
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
-        use $crate::fmi::types::*;
+        use $crate::types::*;
         type M = $model;
 
         /// # Safety
         /// C ABI of FMI 2.0 (fmi2Functions.h); always callable.
         #[no_mangle]
         pub extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
-            $crate::fmi::entry::get_types_platform()
+            $crate::entry::get_types_platform()
         }
         #[no_mangle]
         pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
-            $crate::fmi::entry::get_version()
+            $crate::entry::get_version()
         }
         /// # Safety
         /// C ABI of FMI 2.0: pointers NULL or valid as the standard says.
@@ -31,7 +31,7 @@ macro_rules! export_fmi2 {
             logging_on: fmi2Boolean,
         ) -> fmi2Component {
             unsafe {
-                $crate::fmi::entry::instantiate::<M>(
+                $crate::entry::instantiate::<M>(
                     instance_name,
                     fmu_type,
                     guid,
@@ -46,7 +46,7 @@ macro_rules! export_fmi2 {
         /// `c` from fmi2Instantiate, not yet freed.
         #[no_mangle]
         pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-            unsafe { $crate::fmi::entry::free_instance::<M>(c) }
+            unsafe { $crate::entry::free_instance::<M>(c) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -57,7 +57,7 @@ macro_rules! export_fmi2 {
             n: usize,
             categories: *const fmi2String,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::set_debug_logging::<M>(c, logging_on, n, categories) }
+            unsafe { $crate::entry::set_debug_logging::<M>(c, logging_on, n, categories) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -71,7 +71,7 @@ macro_rules! export_fmi2 {
             stop_time: fmi2Real,
         ) -> fmi2Status {
             unsafe {
-                $crate::fmi::entry::setup_experiment::<M>(
+                $crate::entry::setup_experiment::<M>(
                     c,
                     tolerance_defined,
                     tolerance,
@@ -85,25 +85,25 @@ macro_rules! export_fmi2 {
         /// C ABI of FMI 2.0.
         #[no_mangle]
         pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-            unsafe { $crate::fmi::entry::enter_initialization_mode::<M>(c) }
+            unsafe { $crate::entry::enter_initialization_mode::<M>(c) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
         #[no_mangle]
         pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-            unsafe { $crate::fmi::entry::exit_initialization_mode::<M>(c) }
+            unsafe { $crate::entry::exit_initialization_mode::<M>(c) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
         #[no_mangle]
         pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-            unsafe { $crate::fmi::entry::terminate::<M>(c) }
+            unsafe { $crate::entry::terminate::<M>(c) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
         #[no_mangle]
         pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-            unsafe { $crate::fmi::entry::reset::<M>(c) }
+            unsafe { $crate::entry::reset::<M>(c) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -114,7 +114,7 @@ macro_rules! export_fmi2 {
             n: usize,
             value: *mut fmi2Real,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_real::<M>(c, vr, n, value) }
+            unsafe { $crate::entry::get_real::<M>(c, vr, n, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -125,7 +125,7 @@ macro_rules! export_fmi2 {
             n: usize,
             value: *mut fmi2Integer,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_integer::<M>(c, vr, n, value) }
+            unsafe { $crate::entry::get_integer::<M>(c, vr, n, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -136,7 +136,7 @@ macro_rules! export_fmi2 {
             n: usize,
             value: *mut fmi2Boolean,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_boolean::<M>(c, vr, n, value) }
+            unsafe { $crate::entry::get_boolean::<M>(c, vr, n, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -147,7 +147,7 @@ macro_rules! export_fmi2 {
             n: usize,
             value: *mut fmi2String,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_string::<M>(c, vr, n, value) }
+            unsafe { $crate::entry::get_string::<M>(c, vr, n, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -158,7 +158,7 @@ macro_rules! export_fmi2 {
             n: usize,
             value: *const fmi2Real,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::set_real::<M>(c, vr, n, value) }
+            unsafe { $crate::entry::set_real::<M>(c, vr, n, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -169,7 +169,7 @@ macro_rules! export_fmi2 {
             n: usize,
             value: *const fmi2Integer,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::set_integer::<M>(c, vr, n, value) }
+            unsafe { $crate::entry::set_integer::<M>(c, vr, n, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -180,7 +180,7 @@ macro_rules! export_fmi2 {
             n: usize,
             value: *const fmi2Boolean,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::set_boolean::<M>(c, vr, n, value) }
+            unsafe { $crate::entry::set_boolean::<M>(c, vr, n, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -191,7 +191,7 @@ macro_rules! export_fmi2 {
             n: usize,
             value: *const fmi2String,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::set_string::<M>(c, vr, n, value) }
+            unsafe { $crate::entry::set_string::<M>(c, vr, n, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -200,7 +200,7 @@ macro_rules! export_fmi2 {
             c: fmi2Component,
             state: *mut fmi2FMUstate,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_fmu_state::<M>(c, state) }
+            unsafe { $crate::entry::get_fmu_state::<M>(c, state) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -209,7 +209,7 @@ macro_rules! export_fmi2 {
             c: fmi2Component,
             state: fmi2FMUstate,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::set_fmu_state::<M>(c, state) }
+            unsafe { $crate::entry::set_fmu_state::<M>(c, state) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -218,7 +218,7 @@ macro_rules! export_fmi2 {
             c: fmi2Component,
             state: *mut fmi2FMUstate,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::free_fmu_state::<M>(c, state) }
+            unsafe { $crate::entry::free_fmu_state::<M>(c, state) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -228,7 +228,7 @@ macro_rules! export_fmi2 {
             state: fmi2FMUstate,
             size: *mut usize,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::serialized_fmu_state_size::<M>(c, state, size) }
+            unsafe { $crate::entry::serialized_fmu_state_size::<M>(c, state, size) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -239,7 +239,7 @@ macro_rules! export_fmi2 {
             bytes: *mut fmi2Byte,
             size: usize,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::serialize_fmu_state::<M>(c, state, bytes, size) }
+            unsafe { $crate::entry::serialize_fmu_state::<M>(c, state, bytes, size) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -250,7 +250,7 @@ macro_rules! export_fmi2 {
             size: usize,
             state: *mut fmi2FMUstate,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::deserialize_fmu_state::<M>(c, bytes, size, state) }
+            unsafe { $crate::entry::deserialize_fmu_state::<M>(c, bytes, size, state) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -264,7 +264,7 @@ macro_rules! export_fmi2 {
             _dv_known: *const fmi2Real,
             _dv_unknown: *mut fmi2Real,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_directional_derivative::<M>(c) }
+            unsafe { $crate::entry::get_directional_derivative::<M>(c) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -276,7 +276,7 @@ macro_rules! export_fmi2 {
             _order: *const fmi2Integer,
             _value: *const fmi2Real,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::set_real_input_derivatives::<M>(c) }
+            unsafe { $crate::entry::set_real_input_derivatives::<M>(c) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -288,7 +288,7 @@ macro_rules! export_fmi2 {
             _order: *const fmi2Integer,
             _value: *mut fmi2Real,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_real_output_derivatives::<M>(c) }
+            unsafe { $crate::entry::get_real_output_derivatives::<M>(c) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -300,7 +300,7 @@ macro_rules! export_fmi2 {
             no_set_fmu_state_prior_to_current_point: fmi2Boolean,
         ) -> fmi2Status {
             unsafe {
-                $crate::fmi::entry::do_step::<M>(
+                $crate::entry::do_step::<M>(
                     c,
                     current_communication_point,
                     communication_step_size,
@@ -312,7 +312,7 @@ macro_rules! export_fmi2 {
         /// C ABI of FMI 2.0.
         #[no_mangle]
         pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-            unsafe { $crate::fmi::entry::cancel_step::<M>(c) }
+            unsafe { $crate::entry::cancel_step::<M>(c) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -322,7 +322,7 @@ macro_rules! export_fmi2 {
             kind: fmi2StatusKind,
             value: *mut fmi2Status,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_status::<M>(c, kind, value) }
+            unsafe { $crate::entry::get_status::<M>(c, kind, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -332,7 +332,7 @@ macro_rules! export_fmi2 {
             kind: fmi2StatusKind,
             value: *mut fmi2Real,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_real_status::<M>(c, kind, value) }
+            unsafe { $crate::entry::get_real_status::<M>(c, kind, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -342,7 +342,7 @@ macro_rules! export_fmi2 {
             kind: fmi2StatusKind,
             value: *mut fmi2Integer,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_integer_status::<M>(c, kind, value) }
+            unsafe { $crate::entry::get_integer_status::<M>(c, kind, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -352,7 +352,7 @@ macro_rules! export_fmi2 {
             kind: fmi2StatusKind,
             value: *mut fmi2Boolean,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_boolean_status::<M>(c, kind, value) }
+            unsafe { $crate::entry::get_boolean_status::<M>(c, kind, value) }
         }
         /// # Safety
         /// C ABI of FMI 2.0.
@@ -362,7 +362,7 @@ macro_rules! export_fmi2 {
             kind: fmi2StatusKind,
             value: *mut fmi2String,
         ) -> fmi2Status {
-            unsafe { $crate::fmi::entry::get_string_status::<M>(c, kind, value) }
+            unsafe { $crate::entry::get_string_status::<M>(c, kind, value) }
         }
     };
 }

@@ -1,0 +1,5 @@
+//! Generates DcMotor's variable table from its model description, the one source of truth.
+
+fn main() {
+    fmi2_build::generate("modelDescription/DcMotor.xml");
+}
