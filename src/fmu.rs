@@ -22,9 +22,17 @@ pub struct GearboxState {
     outputs: Outputs,
 }
 
+/// Most internal steps one fmi2DoStep takes. A step is refused up front above it, leaving the
+/// instance usable (issue 14, finding 11), so that no single call blocks the host for long: at
+/// the measured 0.66 us per substep of the default gearbox (docs/robustness.md) 1e7 substeps
+/// are about 7 s of wall time and 65 s simulated; longer intervals are stepped in pieces.
+pub const MAX_SUBSTEPS_PER_STEP: f64 = 1e7;
+
 /// Reads the gearbox: `gearbox_file` (a path or a file:// URI), or when it is empty the built-in
 /// gearbox the FMU ships as `resources/gearbox.toml` (without a resource location: the same
-/// description compiled in).
+/// description compiled in). A relative path is resolved against `resources/`, never against
+/// the host's working directory (which the FMU does not know and should not depend on); without
+/// a resource location it is refused.
 fn load_description(file: &str, resources: &ResourceDir) -> Result<GearboxDescription, String> {
     if file.is_empty() {
         return match resources {
@@ -40,6 +48,23 @@ fn load_description(file: &str, resources: &ResourceDir) -> Result<GearboxDescri
         };
     }
     let path = uri::path_or_uri(file).map_err(|e| format!("gearbox_file: {e}"))?;
+    let path = if path.is_relative() {
+        match resources {
+            Ok(Some(dir)) => dir.join(path),
+            Ok(None) => {
+                return Err(format!(
+                    "gearbox_file \"{file}\" is a relative path and no resource location was given to resolve it against (use an absolute path or a file:// URI)"
+                ))
+            }
+            Err(e) => {
+                return Err(format!(
+                    "gearbox_file \"{file}\" is a relative path, resolved against resources/, but {e}"
+                ))
+            }
+        }
+    } else {
+        path
+    };
     GearboxDescription::from_file(&path).map_err(|e| format!("gearbox_file: {e}"))
 }
 
@@ -49,6 +74,15 @@ fn crack(values: &Values) -> CrackLevel {
         width: values.real(VARIABLES, vr::CRACK_WIDTH),
         through: values.boolean(VARIABLES, vr::CRACK_THROUGH),
     }
+}
+
+/// The inputs as a message names them: a divergence caused by an input names it (issue 14,
+/// finding 8).
+fn inputs_text(inputs: &Inputs) -> String {
+    format!(
+        "input_speed = {:?} rad/s, input_torque = {:?} N.m, load_torque = {:?} N.m",
+        inputs.input_speed, inputs.input_torque, inputs.load_torque
+    )
 }
 
 fn inputs(values: &Values) -> Inputs {
@@ -155,7 +189,7 @@ impl FmuModel for GearboxFmu {
         let h = model.internal_step();
         model
             .advance(&mut state, &inputs, h, &mut self.outputs)
-            .map_err(|e| format!("initial outputs: {e}"))?;
+            .map_err(|e| format!("initial outputs with {}: {e}", inputs_text(&inputs)))?;
         write_outputs(&self.outputs, values);
         Ok(())
     }
@@ -165,8 +199,20 @@ impl FmuModel for GearboxFmu {
         self.state.time = time;
         self.model
             .advance(&mut self.state, &inputs, h, &mut self.outputs)
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| format!("{e} (with {})", inputs_text(&inputs)))?;
         write_outputs(&self.outputs, values);
+        Ok(())
+    }
+
+    fn check_step(&self, h: f64) -> Result<(), String> {
+        let substeps = (h / self.model.internal_step()).ceil();
+        if substeps > MAX_SUBSTEPS_PER_STEP {
+            return Err(format!(
+                "communicationStepSize {h:?} s needs {substeps:?} internal steps of {:?} s; one fmi2DoStep takes at most {MAX_SUBSTEPS_PER_STEP:?} (a step of at most {:?} s with this gearbox): split the step",
+                self.model.internal_step(),
+                MAX_SUBSTEPS_PER_STEP * self.model.internal_step()
+            ));
+        }
         Ok(())
     }
 

@@ -142,6 +142,14 @@ impl Fmu {
         assert_eq!(self.exit(), OK, "{:?}", self.entries());
     }
 
+    /// Setup (no stop time) and enter initialization mode, asserting OK; returns the status of
+    /// fmi2ExitInitializationMode.
+    pub fn init_status(&self) -> fmi2Status {
+        assert_eq!(self.setup(None), OK, "{:?}", self.entries());
+        assert_eq!(self.enter(), OK, "{:?}", self.entries());
+        self.exit()
+    }
+
     pub fn step(&self, t: f64, h: f64) -> fmi2Status {
         unsafe { fmi2DoStep(self.c, t, h, FMI2_TRUE) }
     }

@@ -23,7 +23,7 @@ pub fn get_version() -> *const c_char {
 fn resource_dir(location: Option<&str>) -> super::model::ResourceDir {
     match location {
         None | Some("") => Ok(None),
-        Some(s) if s.starts_with("file:") => uri::file_uri_to_path(s)
+        Some(s) if uri::is_file_uri(s) => uri::file_uri_to_path(s)
             .map(Some)
             .map_err(|e| format!("resourceLocation: {e}")),
         // Some importers pass a plain absolute path.

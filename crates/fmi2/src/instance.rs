@@ -41,6 +41,30 @@ fn time_tolerance(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
 }
 
+/// Fraction of the step that a communication point may be off (issue 14, finding 6): rounding
+/// of a master's clock is a few ulps of t, far below this; a repeated or skipped step is off by
+/// the whole step. So `time_tolerance` holds for steps longer than 1000 x it, and shorter
+/// steps get a tolerance of 1e-3 of their own length.
+const STEP_TOLERANCE: f64 = 1e-3;
+
+/// The tolerance on a communication point for a step of `h` at the FMU's time `t`: at most
+/// `time_tolerance(t)` and `STEP_TOLERANCE` x h, but never below 4 ulps of t (a clock whose
+/// resolution is coarser than that cannot be matched more closely).
+fn point_tolerance(t: f64, h: f64) -> f64 {
+    let rounding = 4.0 * f64::EPSILON * t.abs();
+    time_tolerance(t).min(STEP_TOLERANCE * h).max(rounding)
+}
+
+/// The unit as a message prints it after a number: nothing for the dimensionless unit "1",
+/// which would read as a second number ("crack_depth = 2 1").
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() || unit == "1" {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
 /// What fmi2GetFMUstate copies and fmi2SerializeFMUstate writes: the mode and the time with
 /// everything else, so a state restored into a fresh instance continues bit-identically.
 #[derive(Clone, Serialize, Deserialize)]
@@ -78,6 +102,8 @@ pub struct Instance<M: FmuModel> {
     strings: Vec<CString>,
     /// The outputs before the current step, to put back if the step produced NaN or Inf.
     previous_outputs: Vec<Value>,
+    /// An input changed since the outputs were computed (direct feedthrough on the next get).
+    inputs_changed: bool,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -98,6 +124,7 @@ impl<M: FmuModel> Instance<M> {
             last_step_status: 0,
             strings: Vec::new(),
             previous_outputs: Vec::new(),
+            inputs_changed: false,
         }
     }
 
@@ -156,13 +183,13 @@ impl<M: FmuModel> Instance<M> {
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Outcome {
         if !start.is_finite() {
             return Err(Fail::error(format!(
-                "startTime must be finite, got {start}"
+                "startTime must be finite, got {start:?}"
             )));
         }
         if let Some(stop) = stop {
             if stop.is_nan() || stop < start {
                 return Err(Fail::error(format!(
-                    "stopTime {stop} must not be before startTime {start}"
+                    "stopTime {stop:?} must not be before startTime {start:?}"
                 )));
             }
         }
@@ -236,17 +263,42 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// fmi2Get*: `write(k, value)` receives the value of `vrs[k]`.
+    /// Is `v` computed by the model (an output or calculated value), not set by the master?
+    fn calculated(v: &Variable) -> bool {
+        !matches!(v.causality, Causality::Parameter | Causality::Input)
+    }
+
+    /// fmi2Get*: `write(k, value)` receives the value of `vrs[k]`. Parameters and inputs read
+    /// back as set, also when the model cannot be built; a calculated value needs the model:
+    /// in initialization mode it is computed first, after a failed initialization it is refused.
     pub fn get(
         &mut self,
         vrs: &[u32],
         kind: Kind,
         mut write: impl FnMut(usize, &Value),
     ) -> Outcome {
-        if self.mode == Mode::InitializationMode {
-            self.refresh_initial()?;
-        }
         Self::resolve(vrs, kind)?;
+        let calculated = vrs
+            .iter()
+            .filter_map(|&vr| Values::index(M::VARIABLES, vr))
+            .map(|i| &M::VARIABLES[i])
+            .find(|v| Self::calculated(v));
+        if let Some(v) = calculated {
+            if self.mode == Mode::InitializationMode {
+                self.refresh_initial()?;
+            } else if self.needs_init || self.model.is_none() {
+                return Err(Fail::error(format!(
+                    "{} has no value: the model was never initialized (fmi2ExitInitializationMode failed)",
+                    v.name
+                )));
+            } else if self.inputs_changed {
+                // Outputs with a direct dependency on an input follow it at once (the
+                // ModelStructure's declared dependencies); other outputs are left as they were.
+                let model = self.model.as_ref().expect("checked above");
+                model.direct_feedthrough(&mut self.values);
+                self.inputs_changed = false;
+            }
+        }
         for (k, &vr) in vrs.iter().enumerate() {
             let i = Values::index(M::VARIABLES, vr).expect("resolved");
             write(k, &self.values.values[i]);
@@ -297,7 +349,7 @@ impl<M: FmuModel> Instance<M> {
         let x = match value {
             Value::Real(x) => {
                 if !x.is_finite() {
-                    return Err(Fail::error(format!("{} must be finite, got {x}", v.name)));
+                    return Err(Fail::error(format!("{} must be finite, got {x:?}", v.name)));
                 }
                 *x
             }
@@ -310,15 +362,12 @@ impl<M: FmuModel> Instance<M> {
                 return Ok(());
             }
         };
-        let unit = if v.unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {}", v.unit)
-        };
+        let unit = unit_suffix(v.unit);
+        // `{:?}`: exponent form for extreme numbers (1e300, not 301 digits).
         if let Some(min) = v.min {
             if x < min {
                 return Err(Fail::error(format!(
-                    "{} = {x}{unit} is below its minimum {min}{unit}",
+                    "{} = {x:?}{unit} is below its minimum {min:?}{unit}",
                     v.name
                 )));
             }
@@ -326,7 +375,7 @@ impl<M: FmuModel> Instance<M> {
         if let Some(max) = v.max {
             if x > max {
                 return Err(Fail::error(format!(
-                    "{} = {x}{unit} is above its maximum {max}{unit}",
+                    "{} = {x:?}{unit} is above its maximum {max:?}{unit}",
                     v.name
                 )));
             }
@@ -344,12 +393,22 @@ impl<M: FmuModel> Instance<M> {
             self.check_settable(v)?;
             Self::check_value(v, &value_at(k))?;
         }
-        let mut before: Option<Values> = None;
+        // The values before this call, kept only when a parameter changes (the model may then
+        // refuse it): taken before anything is stored, so a refusal puts back the inputs of the
+        // same call too (issue 14, finding 10).
+        let parameter_changes = vrs.iter().enumerate().any(|(k, &vr)| {
+            Self::variable(vr).is_ok_and(|(i, v)| {
+                v.causality == Causality::Parameter && self.values.values[i] != value_at(k)
+            })
+        });
+        let before = parameter_changes.then(|| self.values.clone());
         for (k, &vr) in vrs.iter().enumerate() {
             let (i, v) = Self::variable(vr)?;
             let value = value_at(k);
+            if v.causality == Causality::Input && self.values.values[i] != value {
+                self.inputs_changed = true;
+            }
             if v.causality == Causality::Parameter && self.values.values[i] != value {
-                before.get_or_insert_with(|| self.values.clone());
                 self.logger.log(
                     fmi2Status::fmi2OK,
                     &format!("{} := {value:?} at t = {} s", v.name, self.time),
@@ -376,12 +435,21 @@ impl<M: FmuModel> Instance<M> {
     pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
         if !(h > 0.0 && h.is_finite()) {
             return Err(Fail::error(format!(
-                "communicationStepSize must be positive and finite, got {h}"
+                "communicationStepSize must be positive and finite, got {h:?}"
             )));
         }
-        if !t.is_finite() || (t - self.time).abs() > time_tolerance(self.time) {
+        if !t.is_finite() || (t - self.time).abs() > point_tolerance(self.time, h) {
             return Err(Fail::error(format!(
-                "currentCommunicationPoint {t} s is not the FMU's time {} s",
+                "currentCommunicationPoint {t:?} s is not the FMU's time {:?} s (tolerance {:?} s for a step of {h:?} s)",
+                self.time,
+                point_tolerance(self.time, h)
+            )));
+        }
+        // The clock never goes back (issue 14, finding 6): a step that would end at or before
+        // the FMU's time is refused, so every accepted step moves it forward.
+        if t + h <= self.time {
+            return Err(Fail::error(format!(
+                "a step of {h:?} s from {t:?} s does not move the clock past the FMU's time {:?} s",
                 self.time
             )));
         }
@@ -392,11 +460,14 @@ impl<M: FmuModel> Instance<M> {
                 self.last_successful_time = self.time;
                 self.last_step_status = fmi2Status::fmi2Discard as i32;
                 return Err(Fail::discard(format!(
-                    "a step from {t} s by {h} s would pass stopTime {stop} s"
+                    "a step from {t:?} s by {h:?} s would pass stopTime {stop:?} s"
                 )));
             }
         }
         let model = self.model.as_mut().expect("built in step mode");
+        // A step the model cannot take in bounded time is refused before anything changes, so
+        // the instance stays usable (issue 14, finding 11).
+        model.check_step(h).map_err(Fail::error)?;
         self.previous_outputs.clone_from(&self.values.values);
         // Step from the master's clock (within the tolerance above) by exactly its h.
         if let Err(e) = model.do_step(&mut self.values, t, h) {
@@ -413,6 +484,7 @@ impl<M: FmuModel> Instance<M> {
         self.time = end;
         self.last_successful_time = end;
         self.last_step_status = fmi2Status::fmi2OK as i32;
+        self.inputs_changed = false;
         Ok(())
     }
 
@@ -452,7 +524,12 @@ impl<M: FmuModel> Instance<M> {
                 let rebuild = self.model.is_none() || self.built_from != snap.built_from;
                 let mut fresh = None;
                 if rebuild {
-                    fresh = Some(M::build(&snap.values, &self.resources).map_err(Fail::error)?);
+                    // The model the state belongs to is the one built from `built_from`, which in
+                    // initialization mode may differ from the fixed parameters set since
+                    // (issue 14, findings 4 and 7); the next initialization rebuilds if they do.
+                    let built_from = snap.built_from.as_deref().expect("checked with the model");
+                    let values = Self::with_fixed_parameters(&snap.values, built_from);
+                    fresh = Some(M::build(&values, &self.resources).map_err(Fail::error)?);
                 }
                 let model = match fresh.as_mut() {
                     Some(m) => m,
@@ -482,6 +559,8 @@ impl<M: FmuModel> Instance<M> {
         self.values = snap.values.clone();
         self.needs_init = snap.needs_init;
         self.built_from = snap.built_from.clone();
+        // The snapshot's outputs may predate an input set just before it was taken.
+        self.inputs_changed = true;
         self.logger.log(
             fmi2Status::fmi2OK,
             &format!(
@@ -492,9 +571,56 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
+    /// `values` with the fixed parameters replaced, in `fixed_parameters` order.
+    fn with_fixed_parameters(values: &Values, fixed: &[Value]) -> Values {
+        let mut values = values.clone();
+        let slots = M::VARIABLES
+            .iter()
+            .zip(values.values.iter_mut())
+            .filter(|(v, _)| {
+                v.causality == Causality::Parameter && v.variability != Variability::Tunable
+            });
+        for ((_, slot), x) in slots.zip(fixed) {
+            slot.clone_from(x);
+        }
+        values
+    }
+
+    /// Does `value` fit `v` as if the master had set it: the type, and for parameters and
+    /// inputs the range, finiteness and no NUL (`check_value`); a calculated value is finite
+    /// and NUL-free.
+    fn check_restored(v: &Variable, value: &Value) -> Result<(), String> {
+        let fits = matches!(
+            (v.kind, value),
+            (Kind::Real, Value::Real(_))
+                | (Kind::Integer, Value::Integer(_))
+                | (Kind::Boolean, Value::Boolean(_))
+                | (Kind::String, Value::String(_))
+        );
+        if !fits {
+            return Err(format!("{} holds a value of another type", v.name));
+        }
+        let checked = if Self::calculated(v) {
+            match value {
+                Value::Real(x) if !x.is_finite() => {
+                    Err(Fail::error(format!("{} is not finite ({x:?})", v.name)))
+                }
+                Value::String(s) if s.contains('\0') => {
+                    Err(Fail::error(format!("{} contains a NUL character", v.name)))
+                }
+                _ => Ok(()),
+            }
+        } else {
+            Self::check_value(v, value)
+        };
+        checked.map_err(|f| f.message)
+    }
+
     /// What a snapshot must satisfy whatever its origin (a deserialized state may have been
-    /// edited with its checksum recomputed): one value per variable, of the variable's type;
-    /// a model state exactly in the modes that have a built model.
+    /// edited with its checksum recomputed, issue 14 finding 12): every value as if set
+    /// through the API, the fixed parameters its model was built from likewise, a mode the
+    /// instance can be in, a model state exactly in the modes that have a built model, times
+    /// in order.
     fn check_snapshot(snap: &Snapshot<M::State>) -> Result<(), String> {
         if snap.values.values.len() != M::VARIABLES.len() {
             return Err(format!(
@@ -504,29 +630,73 @@ impl<M: FmuModel> Instance<M> {
             ));
         }
         for (v, value) in M::VARIABLES.iter().zip(&snap.values.values) {
-            let fits = matches!(
-                (v.kind, value),
-                (Kind::Real, Value::Real(_))
-                    | (Kind::Integer, Value::Integer(_))
-                    | (Kind::Boolean, Value::Boolean(_))
-                    | (Kind::String, Value::String(_))
-            );
-            if !fits {
-                return Err(format!("{} holds a value of another type", v.name));
-            }
+            Self::check_restored(v, value)?;
         }
-        let needs_model = matches!(
+        // fmi2DoStep is synchronous: no instance is ever in these modes, and one restored into
+        // StepInProgress could never be freed or reset.
+        if matches!(snap.mode, Mode::StepInProgress | Mode::StepCanceled) {
+            return Err(format!(
+                "its mode is {:?}, which this FMU never enters",
+                snap.mode
+            ));
+        }
+        let stepping = matches!(
             snap.mode,
-            Mode::StepComplete | Mode::StepInProgress | Mode::StepFailed | Mode::StepCanceled
+            Mode::StepComplete | Mode::StepFailed | Mode::Terminated
         );
-        if needs_model && snap.model.is_none() {
+        if stepping && snap.model.is_none() {
             return Err(format!(
                 "its mode is {:?} but it holds no model state",
                 snap.mode
             ));
         }
-        if !snap.time.is_finite() || !snap.start_time.is_finite() {
+        if stepping && snap.needs_init {
+            return Err(format!(
+                "its mode is {:?} but it says the model is not initialized",
+                snap.mode
+            ));
+        }
+        if snap.model.is_some() {
+            let fixed: Vec<&Variable> = M::VARIABLES
+                .iter()
+                .filter(|v| {
+                    v.causality == Causality::Parameter && v.variability != Variability::Tunable
+                })
+                .collect();
+            let Some(built_from) = &snap.built_from else {
+                return Err(
+                    "it holds a model state but not the parameters it was built from".into(),
+                );
+            };
+            if built_from.len() != fixed.len() {
+                return Err(format!(
+                    "its model was built from {} fixed parameters, this FMU has {}",
+                    built_from.len(),
+                    fixed.len()
+                ));
+            }
+            for (v, value) in fixed.into_iter().zip(built_from) {
+                Self::check_restored(v, value)
+                    .map_err(|e| format!("the parameters its model was built from: {e}"))?;
+            }
+        }
+        let times = [snap.time, snap.start_time, snap.last_successful_time];
+        if times.iter().any(|t| !t.is_finite()) {
             return Err("its time is not a finite number".into());
+        }
+        if snap.time < snap.start_time || snap.last_successful_time < snap.start_time {
+            return Err(format!(
+                "its time {:?} s or last successful time {:?} s is before its start time {:?} s",
+                snap.time, snap.last_successful_time, snap.start_time
+            ));
+        }
+        if let Some(stop) = snap.stop_time {
+            if stop.is_nan() || stop < snap.start_time {
+                return Err(format!(
+                    "its stop time {stop:?} s is before its start time {:?} s",
+                    snap.start_time
+                ));
+            }
         }
         Ok(())
     }

@@ -26,6 +26,38 @@ pub fn category_of(status: fmi2Status) -> &'static str {
     }
 }
 
+/// Longest message sent to the importer, bytes. Messages quote user input (a key of a gearbox
+/// file, a path, a URI) that may be of any length (a 900 kB unknown key, issue 14); a log line
+/// longer than a few screen lines helps nobody, so the middle is cut, keeping the start (what
+/// failed and which field) and the end (the reason).
+pub const MAX_MESSAGE_BYTES: usize = 2048;
+
+/// `text` cut to at most about `MAX_MESSAGE_BYTES`, at character boundaries, saying how much
+/// was left out.
+pub fn shorten(text: &str) -> std::borrow::Cow<'_, str> {
+    if text.len() <= MAX_MESSAGE_BYTES {
+        return text.into();
+    }
+    let boundary_at_or_before = |mut i: usize| {
+        while !text.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
+    };
+    let head = boundary_at_or_before(MAX_MESSAGE_BYTES * 3 / 4);
+    let mut tail = text.len() - MAX_MESSAGE_BYTES / 4;
+    while !text.is_char_boundary(tail) {
+        tail += 1;
+    }
+    format!(
+        "{} [... {} bytes cut ...] {}",
+        &text[..head],
+        tail - head,
+        &text[tail..]
+    )
+    .into()
+}
+
 fn c_string(text: &str) -> CString {
     // An interior NUL would end the message early; show it instead.
     CString::new(text.replace('\0', "\\0")).expect("NULs were replaced")
@@ -110,7 +142,7 @@ impl Logger {
             return;
         }
         let category = c_string(category);
-        let message = c_string(message);
+        let message = c_string(&shorten(message));
         // SAFETY: the callback was given by the importer in fmi2Instantiate and stays valid for
         // the life of the instance (FMI 2.0, 2.1.5); every pointer passed is a live C string;
         // the message goes in as the argument of "%s", never as the format.
@@ -124,5 +156,24 @@ impl Logger {
                 message.as_ptr(),
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_messages_keep_their_start_and_end() {
+        assert_eq!(shorten("short"), "short");
+        let long = format!(
+            "gearbox_file: unknown field `{}é`, expected one of",
+            "k".repeat(900_000)
+        );
+        let cut = shorten(&long);
+        assert!(cut.len() <= MAX_MESSAGE_BYTES + 40, "{} bytes", cut.len());
+        assert!(cut.starts_with("gearbox_file: unknown field `kkk"));
+        assert!(cut.ends_with("é`, expected one of"));
+        assert!(cut.contains("bytes cut"));
     }
 }

@@ -35,6 +35,17 @@ pub trait FmuModel: Sized + 'static {
     /// An error (a diverged integration) puts the instance in the error state.
     fn do_step(&mut self, values: &mut Values, time: f64, h: f64) -> Result<(), String>;
 
+    /// Refuses, before anything changes, a communication step the model cannot take in bounded
+    /// time (the instance stays usable). Default: every positive finite step is taken.
+    fn check_step(&self, _h: f64) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Recomputes the outputs that the model description declares as depending directly on an
+    /// input, from the current inputs and state, without advancing time (called by fmi2Get*
+    /// after an input changed in step mode). Default: no output depends directly on an input.
+    fn direct_feedthrough(&self, _values: &mut Values) {}
+
     fn state(&self) -> Self::State;
     fn restore(&mut self, state: &Self::State);
 

@@ -1,6 +1,9 @@
 //! file:// URIs (RFC 8089) as FMI importers write them for fmi2Instantiate's resourceLocation,
 //! and as a user may write gearbox_file: `file:///abs/path`, `file://localhost/abs/path`,
-//! `file:/abs/path`, with %-encoded bytes (spaces arrive as %20).
+//! `file:/abs/path`, with %-encoded bytes (spaces arrive as %20). The scheme is
+//! case-insensitive (RFC 3986, 3.1: `FILE://` is `file://`); a `?query` or `#fragment` is not
+//! part of the path (RFC 3986, 3.4 and 3.5: a literal `?` or `#` in a path is sent as `%3F`,
+//! `%23`).
 
 use std::path::PathBuf;
 
@@ -26,11 +29,19 @@ fn percent_decode(s: &str) -> Result<String, String> {
     String::from_utf8(out).map_err(|_| format!("\"{s}\" does not decode to UTF-8"))
 }
 
+/// Is `s` a file: URI (the scheme in any case)?
+pub fn is_file_uri(s: &str) -> bool {
+    s.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("file:"))
+}
+
 /// The local path of a file URI.
 pub fn file_uri_to_path(uri: &str) -> Result<PathBuf, String> {
-    let rest = uri
-        .strip_prefix("file:")
-        .ok_or_else(|| format!("\"{uri}\" is not a file: URI"))?;
+    if !is_file_uri(uri) {
+        return Err(format!("\"{uri}\" is not a file: URI"));
+    }
+    let rest = &uri[5..];
+    // The path ends where a query or a fragment starts.
+    let rest = &rest[..rest.find(['?', '#']).unwrap_or(rest.len())];
     let path = if let Some(after) = rest.strip_prefix("//") {
         // file://host/path: only the local host is reachable.
         let slash = after
@@ -52,7 +63,7 @@ pub fn file_uri_to_path(uri: &str) -> Result<PathBuf, String> {
 
 /// A user-supplied location: a file URI, or else a plain path used as it is.
 pub fn path_or_uri(s: &str) -> Result<PathBuf, String> {
-    if s.starts_with("file:") {
+    if is_file_uri(s) {
         file_uri_to_path(s)
     } else {
         Ok(PathBuf::from(s))
@@ -81,5 +92,20 @@ mod tests {
             path_or_uri("rel/g.toml").unwrap(),
             PathBuf::from("rel/g.toml")
         );
+    }
+
+    /// Issue 14, "Also": the scheme in any case; query and fragment are not part of the path.
+    #[test]
+    fn scheme_in_any_case_query_and_fragment_cut() {
+        let p = |s| file_uri_to_path(s).unwrap();
+        assert_eq!(p("FILE:///tmp/x"), PathBuf::from("/tmp/x"));
+        assert_eq!(p("File://LOCALHOST/tmp/x"), PathBuf::from("/tmp/x"));
+        assert_eq!(p("file:///tmp/g.toml?v=2"), PathBuf::from("/tmp/g.toml"));
+        assert_eq!(p("file:///tmp/g.toml#stage"), PathBuf::from("/tmp/g.toml"));
+        assert_eq!(p("file:///tmp/a%3Fb%23c"), PathBuf::from("/tmp/a?b#c"));
+        assert_eq!(path_or_uri("FILE:/tmp/y").unwrap(), PathBuf::from("/tmp/y"));
+        // A plain path keeps its characters: it is not a URI.
+        assert_eq!(path_or_uri("/tmp/a?b").unwrap(), PathBuf::from("/tmp/a?b"));
+        assert!(!is_file_uri("fil"));
     }
 }

@@ -243,6 +243,11 @@ impl DcMotor {
     }
 }
 
+/// Most RK4 substeps one fmi2DoStep takes; a longer step is refused up front, leaving the
+/// instance usable (the gearbox's rule, issue 14 finding 11: no single call blocks the host for
+/// long).
+pub const MAX_SUBSTEPS_PER_STEP: f64 = 1e7;
+
 fn inputs(values: &Values) -> MotorInputs {
     MotorInputs {
         voltage: values.real(VARIABLES, vr::VOLTAGE),
@@ -287,6 +292,27 @@ impl FmuModel for DcMotor {
         self.advance(&u, h)?;
         self.write_outputs(&u, values);
         Ok(())
+    }
+
+    fn check_step(&self, h: f64) -> Result<(), String> {
+        let substeps = (h / self.h_max).ceil();
+        if substeps > MAX_SUBSTEPS_PER_STEP {
+            return Err(format!(
+                "communicationStepSize {h:?} s needs {substeps:?} internal steps of {:?} s; one fmi2DoStep takes at most {MAX_SUBSTEPS_PER_STEP:?}: split the step",
+                self.h_max
+            ));
+        }
+        Ok(())
+    }
+
+    fn direct_feedthrough(&self, values: &mut Values) {
+        // shaft_torque depends directly on shaft_speed through the coupling's damper (the
+        // ModelStructure): a master reading it after setting shaft_speed gets the torque at
+        // that speed, not the last step's (issue 14, finding 5). The other outputs are states
+        // or the voltage applied over the last step and are left as they are.
+        let w = values.real(VARIABLES, vr::SHAFT_SPEED);
+        let t = self.coupling_torque(&self.state, w);
+        values.set_real(VARIABLES, vr::SHAFT_TORQUE, t);
     }
 
     fn state(&self) -> MotorState {

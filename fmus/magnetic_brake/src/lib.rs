@@ -100,6 +100,13 @@ impl FmuModel for MagneticBrake {
         Ok(())
     }
 
+    fn direct_feedthrough(&self, values: &mut Values) {
+        // brake_torque and brake_power depend directly on command and shaft_speed (the
+        // ModelStructure): a master reading them after setting the inputs gets the torque at
+        // those inputs, not the last step's (issue 14, finding 5).
+        self.write_outputs(values);
+    }
+
     fn state(&self) {}
 
     fn restore(&mut self, _state: &()) {}

@@ -30,11 +30,11 @@ impl DescriptionError {
                 format!(" (line {line}, column {column})")
             })
             .unwrap_or_default();
-        let message = e.message().trim_end();
+        let message = shorten(e.message().trim_end());
         let field = if path.is_empty() || path == "." {
             "TOML".to_string()
         } else {
-            path
+            shorten(&path)
         };
         DescriptionError::new(field, format!("{message}{at}"))
     }
@@ -44,6 +44,22 @@ impl DescriptionError {
         self.field = format!("{}: {}", file.display(), self.field);
         self
     }
+}
+
+/// Longest key path or parser message kept, bytes: both quote the file's keys, which may be of
+/// any length (a 900 kB unknown key, issue 14); the start names it well enough.
+const MAX_QUOTED_BYTES: usize = 200;
+
+/// `text` cut at a character boundary to at most `MAX_QUOTED_BYTES`, saying how long it was.
+fn shorten(text: &str) -> String {
+    if text.len() <= MAX_QUOTED_BYTES {
+        return text.to_owned();
+    }
+    let mut end = MAX_QUOTED_BYTES;
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{}... ({} bytes in all)", &text[..end], text.len())
 }
 
 impl fmt::Display for DescriptionError {

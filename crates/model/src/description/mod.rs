@@ -11,6 +11,7 @@ mod error;
 mod validate;
 
 pub use error::DescriptionError;
+pub use validate::MAX_NESTING;
 
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -244,6 +245,8 @@ impl GearboxDescription {
 
     /// Parses TOML text and validates it.
     pub fn from_toml_str(text: &str) -> Result<Self, DescriptionError> {
+        // Deep nesting is refused before the recursive parser sees it (small thread stacks).
+        validate::nesting(text)?;
         // serde_path_to_error keeps the path of the field being read when a value has the wrong
         // type, so the error names `stage[0].sun_teeth`, not just a byte offset.
         let de = toml::Deserializer::new(text);

@@ -13,10 +13,10 @@ fn err(field: impl Into<String>, reason: impl Into<String>) -> Check {
 /// A strictly positive, finite number.
 fn positive(field: &str, value: f64) -> Check {
     if !value.is_finite() {
-        return err(field, format!("must be a finite number, got {value}"));
+        return err(field, format!("must be a finite number, got {value:?}"));
     }
     if value <= 0.0 {
-        return err(field, format!("must be positive, got {value}"));
+        return err(field, format!("must be positive, got {value:?}"));
     }
     Ok(())
 }
@@ -24,10 +24,13 @@ fn positive(field: &str, value: f64) -> Check {
 /// A finite number in [lo, hi].
 fn within(field: &str, value: f64, lo: f64, hi: f64) -> Check {
     if !value.is_finite() {
-        return err(field, format!("must be a finite number, got {value}"));
+        return err(field, format!("must be a finite number, got {value:?}"));
     }
     if value < lo || value > hi {
-        return err(field, format!("must lie in [{lo}, {hi}], got {value}"));
+        return err(
+            field,
+            format!("must lie in [{lo:?}, {hi:?}], got {value:?}"),
+        );
     }
     Ok(())
 }
@@ -36,11 +39,69 @@ fn optional_positive(field: &str, value: Option<f64>) -> Check {
     value.map_or(Ok(()), |v| positive(field, v))
 }
 
+/// Plausibility ranges (issue 14, finding 2): finite positive values far outside what any
+/// gearbox has are refused, naming the field, instead of being handed to the eigen solvers,
+/// which cannot resolve matrices whose entries span more orders of magnitude than f64 holds
+/// (a bearing of 1e24 N/m beside masses of a kilogram). Each bound is a round number a decade
+/// or more beyond the physical extreme it names.
+///
+/// Translational stiffness, N/m: a solid steel block 5 m across, loaded in compression, is
+/// E L = 206 GPa x 5 m = 1e12 N/m; the stiffest rolling bearings are near 1e10 N/m (Harris &
+/// Kotzalas, Rolling Bearing Analysis, 2007) and a gear mesh about 1.4e10 N/m per metre of face
+/// width (ISO 6336-1, single-tooth stiffness c' = 14 N/(mm um)).
+pub const MAX_STIFFNESS: f64 = 1e12;
+/// Torsional stiffness, N.m/rad: a solid steel shaft 1 m across and 0.1 m long has
+/// G J / L = 79 GPa x 0.098 m^4 / 0.1 m = 8e10 N.m/rad.
+pub const MAX_TORSIONAL_STIFFNESS: f64 = 1e12;
+/// Mass, kg: [1 mg, 1000 t] (a watch gear to a mill gearbox's ring).
+pub const MASS_RANGE: (f64, f64) = (1e-6, 1e6);
+/// Moment of inertia, kg.m^2: [1e-12, 1e7] (1 mg at 1 mm to 1000 t at 3 m).
+pub const INERTIA_RANGE: (f64, f64) = (1e-12, 1e7);
+
+/// A positive value at most `max`.
+fn plausible(field: &str, value: f64, max: f64) -> Check {
+    positive(field, value)?;
+    if value > max {
+        return err(
+            field,
+            format!("{value:e} is implausibly large (at most {max:e}; see validate.rs)"),
+        );
+    }
+    Ok(())
+}
+
+/// A value in the range, refused as implausible outside it.
+fn plausible_in(field: &str, value: f64, (lo, hi): (f64, f64)) -> Check {
+    positive(field, value)?;
+    if value < lo || value > hi {
+        return err(
+            field,
+            format!("{value:e} is implausible (plausible: {lo:e} to {hi:e}; see validate.rs)"),
+        );
+    }
+    Ok(())
+}
+
+/// Opens `path` for reading without blocking: a FIFO without a writer (or a device) must not
+/// hang the open. The file-type check is then made on the opened handle, so a path that changes
+/// between a check and the open (a symlink flipped to a FIFO, issue 14 finding 3) cannot get
+/// past it.
+fn open_without_blocking(path: &Path) -> std::io::Result<std::fs::File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    std::os::unix::fs::OpenOptionsExt::custom_flags(&mut options, libc::O_NONBLOCK);
+    options.open(path)
+}
+
 pub(super) fn file(path: &Path) -> Result<GearboxDescription, DescriptionError> {
     // Refuse what is not a plain, reasonably small file before reading it all.
     const MAX_BYTES: u64 = 1 << 20;
-    let meta = std::fs::metadata(path)
-        .map_err(|e| DescriptionError::new("file", format!("cannot be read: {e}")).in_file(path))?;
+    let cannot_read = |e: std::io::Error| {
+        DescriptionError::new("file", format!("cannot be read: {e}")).in_file(path)
+    };
+    let opened = open_without_blocking(path).map_err(cannot_read)?;
+    let meta = opened.metadata().map_err(cannot_read)?;
     if meta.is_dir() {
         return Err(DescriptionError::new("file", "is a directory, not a TOML file").in_file(path));
     }
@@ -60,11 +121,8 @@ pub(super) fn file(path: &Path) -> Result<GearboxDescription, DescriptionError> 
     }
     // Read at most one byte past the limit, in case the file grew since the metadata was read.
     let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| {
-            std::io::Read::read_to_end(&mut std::io::Read::take(f, MAX_BYTES + 1), &mut bytes)
-        })
-        .map_err(|e| DescriptionError::new("file", format!("cannot be read: {e}")).in_file(path))?;
+    std::io::Read::read_to_end(&mut std::io::Read::take(opened, MAX_BYTES + 1), &mut bytes)
+        .map_err(cannot_read)?;
     if bytes.len() as u64 > MAX_BYTES {
         return Err(DescriptionError::new(
             "file",
@@ -75,6 +133,75 @@ pub(super) fn file(path: &Path) -> Result<GearboxDescription, DescriptionError> 
     let text = String::from_utf8(bytes)
         .map_err(|_| DescriptionError::new("file", "is not UTF-8 text").in_file(path))?;
     GearboxDescription::from_toml_str(&text).map_err(|e| e.in_file(path))
+}
+
+/// Deepest nesting of arrays and inline tables read. The parser (toml_edit) descends about three
+/// frames per level; 30 levels overflowed a 128 kB thread stack (issue 14, finding 1), and hosts
+/// call FMUs from worker threads with small stacks. A gearbox description nests at most 3 deep
+/// (the stage array, a stage as an inline table, a sub-table such as `supports`); 8 leaves room
+/// for any layout of it and parses on a 128 kB stack (`tests/robust_regressions.rs`).
+pub const MAX_NESTING: usize = 8;
+
+/// Refuses TOML text that nests arrays and inline tables deeper than `MAX_NESTING`, before the
+/// recursive parser sees it: counts `[` `{` against `]` `}` outside strings and comments
+/// (basic, literal and multi-line strings, with escapes in the basic ones).
+pub(super) fn nesting(text: &str) -> Check {
+    let b = text.as_bytes();
+    let (mut depth, mut line, mut i) = (0usize, 1usize, 0usize);
+    while i < b.len() {
+        match b[i] {
+            b'\n' => line += 1,
+            b'#' => {
+                while i + 1 < b.len() && b[i + 1] != b'\n' {
+                    i += 1;
+                }
+            }
+            q @ (b'"' | b'\'') => {
+                let escapes = q == b'"';
+                let triple = b[i..].starts_with(&[q, q, q]);
+                i += if triple { 3 } else { 1 };
+                while i < b.len() {
+                    if escapes && b[i] == b'\\' {
+                        i += 2;
+                        continue;
+                    }
+                    if b[i] == b'\n' {
+                        line += 1;
+                        if !triple {
+                            break;
+                        }
+                    }
+                    if b[i] == q && (!triple || b[i..].starts_with(&[q, q, q])) {
+                        // Up to two quotes may end a multi-line string's content.
+                        if triple {
+                            i += 2;
+                            while i + 1 < b.len() && b[i + 1] == q {
+                                i += 1;
+                            }
+                        }
+                        break;
+                    }
+                    i += 1;
+                }
+            }
+            b'[' | b'{' => {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return err(
+                        "TOML",
+                        format!(
+                            "arrays and tables nest more than {MAX_NESTING} deep at line {line} \
+                             (a gearbox description needs at most 3)"
+                        ),
+                    );
+                }
+            }
+            b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        i += 1;
+    }
+    Ok(())
 }
 
 pub(super) fn description(d: &GearboxDescription) -> Check {
@@ -92,9 +219,11 @@ pub(super) fn description(d: &GearboxDescription) -> Check {
 }
 
 fn material(m: &Material) -> Check {
-    positive("material.youngs_modulus", m.youngs_modulus)?;
+    // Plausible: [0.1 GPa, 1.2 TPa] (soft polymers to diamond) and [100, 25 000] kg/m^3
+    // (foams to osmium, 22 590 kg/m^3).
+    plausible_in("material.youngs_modulus", m.youngs_modulus, (1e8, 1.2e12))?;
     within("material.poisson_ratio", m.poisson_ratio, 0.0, 0.499)?;
-    positive("material.density", m.density)
+    plausible_in("material.density", m.density, (100.0, 25_000.0))
 }
 
 fn stage(at: &str, s: &Stage) -> Check {
@@ -160,22 +289,46 @@ fn stage(at: &str, s: &Stage) -> Check {
     }
     bores(at, s)?;
     let sp = &s.supports;
-    positive(&f("supports.sun_bearing"), sp.sun_bearing)?;
-    positive(&f("supports.planet_bearing"), sp.planet_bearing)?;
-    positive(&f("supports.carrier_bearing"), sp.carrier_bearing)?;
-    positive(&f("supports.ring_support"), sp.ring_support)?;
-    positive(&f("supports.ring_torsional"), sp.ring_torsional)?;
+    plausible(&f("supports.sun_bearing"), sp.sun_bearing, MAX_STIFFNESS)?;
+    plausible(
+        &f("supports.planet_bearing"),
+        sp.planet_bearing,
+        MAX_STIFFNESS,
+    )?;
+    plausible(
+        &f("supports.carrier_bearing"),
+        sp.carrier_bearing,
+        MAX_STIFFNESS,
+    )?;
+    plausible(&f("supports.ring_support"), sp.ring_support, MAX_STIFFNESS)?;
+    plausible(
+        &f("supports.ring_torsional"),
+        sp.ring_torsional,
+        MAX_TORSIONAL_STIFFNESS,
+    )?;
     lumped(at, &s.lumped)?;
     if let Some(fl) = &s.flexible {
-        optional_positive(&f("flexible.sun_hub_torsional"), fl.sun_hub_torsional)?;
-        optional_positive(&f("flexible.sun_body"), fl.sun_body)?;
+        let opt = |name: &str, v: Option<f64>, max: f64| {
+            v.map_or(Ok(()), |v| plausible(&f(name), v, max))
+        };
+        opt(
+            "flexible.sun_hub_torsional",
+            fl.sun_hub_torsional,
+            MAX_TORSIONAL_STIFFNESS,
+        )?;
+        opt("flexible.sun_body", fl.sun_body, MAX_STIFFNESS)?;
         if let Some(x) = fl.sun_rim_inertia_fraction {
             within(&f("flexible.sun_rim_inertia_fraction"), x, 0.0, 1.0)?;
         }
-        optional_positive(&f("flexible.carrier_pin_radial"), fl.carrier_pin_radial)?;
-        optional_positive(
-            &f("flexible.carrier_pin_tangential"),
+        opt(
+            "flexible.carrier_pin_radial",
+            fl.carrier_pin_radial,
+            MAX_STIFFNESS,
+        )?;
+        opt(
+            "flexible.carrier_pin_tangential",
             fl.carrier_pin_tangential,
+            MAX_STIFFNESS,
         )?;
     }
     Ok(())
@@ -236,15 +389,27 @@ fn lumped(at: &str, l: &Lumped) -> Check {
     let f = |name: &str| format!("{at}.lumped.{name}");
     for (name, v) in [
         ("sun_mass", l.sun_mass),
-        ("sun_inertia", l.sun_inertia),
         ("planet_mass", l.planet_mass),
-        ("planet_inertia", l.planet_inertia),
         ("ring_mass", l.ring_mass),
-        ("ring_inertia", l.ring_inertia),
         ("carrier_mass", l.carrier_mass),
+    ] {
+        v.map_or(Ok(()), |v| plausible_in(&f(name), v, MASS_RANGE))?;
+    }
+    for (name, v) in [
+        ("sun_inertia", l.sun_inertia),
+        ("planet_inertia", l.planet_inertia),
+        ("ring_inertia", l.ring_inertia),
         ("carrier_inertia", l.carrier_inertia),
+    ] {
+        v.map_or(Ok(()), |v| plausible_in(&f(name), v, INERTIA_RANGE))?;
+    }
+    for (name, v) in [
         ("sun_planet_mesh_stiffness", l.sun_planet_mesh_stiffness),
         ("ring_planet_mesh_stiffness", l.ring_planet_mesh_stiffness),
+    ] {
+        v.map_or(Ok(()), |v| plausible(&f(name), v, MAX_STIFFNESS))?;
+    }
+    for (name, v) in [
         ("sun_base_radius", l.sun_base_radius),
         ("ring_base_radius", l.ring_base_radius),
         ("planet_base_radius", l.planet_base_radius),
@@ -266,10 +431,10 @@ fn lumped(at: &str, l: &Lumped) -> Check {
 /// A finite number, zero or above.
 fn non_negative(field: &str, value: f64) -> Check {
     if !value.is_finite() {
-        return err(field, format!("must be a finite number, got {value}"));
+        return err(field, format!("must be a finite number, got {value:?}"));
     }
     if value < 0.0 {
-        return err(field, format!("must be zero or positive, got {value}"));
+        return err(field, format!("must be zero or positive, got {value:?}"));
     }
     Ok(())
 }
@@ -278,10 +443,28 @@ fn shafts(s: &Shafts) -> Check {
     // 0 is allowed at the two ends: no shaft, the stage-1 sun or the last carrier turns freely
     // (Lin & Parker's 1999 example has k_su = k_cu = 0). Between stages a shaft is required.
     non_negative("shafts.input_stiffness", s.input_stiffness)?;
-    positive("shafts.drive_inertia", s.drive_inertia)?;
-    positive("shafts.interstage_stiffness", s.interstage_stiffness)?;
+    if s.input_stiffness > 0.0 {
+        plausible(
+            "shafts.input_stiffness",
+            s.input_stiffness,
+            MAX_TORSIONAL_STIFFNESS,
+        )?;
+    }
+    plausible_in("shafts.drive_inertia", s.drive_inertia, INERTIA_RANGE)?;
+    plausible(
+        "shafts.interstage_stiffness",
+        s.interstage_stiffness,
+        MAX_TORSIONAL_STIFFNESS,
+    )?;
     non_negative("shafts.output_stiffness", s.output_stiffness)?;
-    positive("shafts.load_inertia", s.load_inertia)?;
+    if s.output_stiffness > 0.0 {
+        plausible(
+            "shafts.output_stiffness",
+            s.output_stiffness,
+            MAX_TORSIONAL_STIFFNESS,
+        )?;
+    }
+    plausible_in("shafts.load_inertia", s.load_inertia, INERTIA_RANGE)?;
     within("shafts.damping_ratio", s.damping_ratio, 0.0, 1.0)
 }
 

@@ -3,7 +3,7 @@
 //! internal step.
 
 use super::core::Core;
-use nalgebra::{DMatrix, SymmetricEigen};
+use nalgebra::{DMatrix, Schur, SymmetricEigen};
 
 /// Matrices over the free coordinates (the prescribed drive removed).
 #[derive(Debug, Clone)]
@@ -101,7 +101,21 @@ pub fn leapfrog_spectral_radius(lin: &Linearised, h: f64) -> Result<f64, String>
     g.view_mut((0, n), (n, n)).copy_from(&damped);
     g.view_mut((n, 0), (n, n)).copy_from(&(-&stiff));
     g.view_mut((n, n), (n, n)).copy_from(&damped);
-    let radius = g
+    // Bounded QR iteration: nalgebra's `complex_eigenvalues` iterates without a cap and never
+    // returns on matrices it cannot deflate (entries spanning too many orders of magnitude,
+    // issue 14 finding 2). LAPACK's rule for the Hessenberg QR (dhseqr: 30 iterations per
+    // eigenvalue, at least 10 eigenvalues' worth) caps it; the iterations are the same as
+    // before, so a converging case gives the same eigenvalues.
+    let dim = 2 * n;
+    let max_iterations = 30 * dim.max(10);
+    let schur = Schur::try_new(g, f64::EPSILON, max_iterations).ok_or_else(|| {
+        format!(
+            "the eigenvalues of the substep's amplification did not converge in \
+             {max_iterations} iterations at h = {h:e} s (stiffnesses and masses that span \
+             too many orders of magnitude)"
+        )
+    })?;
+    let radius = schur
         .complex_eigenvalues()
         .iter()
         .map(|l| l.norm())
