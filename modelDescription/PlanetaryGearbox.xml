@@ -107,8 +107,8 @@
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="load_torque" valueReference="12" causality="input" variability="continuous"
-      description="Brake torque on the output shaft, opposing its rotation (the rig's magnetic brake). Start: assumed, as in docs/study.md: 10 N.m on the stage-1 sun times the overall ratio 30 Hz / 1.09375 Hz">
-      <Real unit="N.m" min="0" max="10000" start="274.2857142857143"/>
+      description="Brake torque on the output shaft, opposing its rotation (the rig's magnetic brake). Start: assumed, as in docs/study.md: 10 N.m on the stage-1 sun times the overall ratio 30 Hz / 1.09375 Hz. Max: what the default gearbox carries; from about 1190 N.m its stage-2 meshes deflect past the 0.1 mm plausibility limit of the divergence check (docs/robustness.md, issue 14)">
+      <Real unit="N.m" min="0" max="1000" start="274.2857142857143"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="carrier1_angular_acceleration" valueReference="20" causality="output" variability="continuous" initial="calculated"

@@ -1,6 +1,7 @@
 //! The gearbox as an FMU model: `gearbox_model::dynamics::Model` behind the `FmuModel` trait.
 
 use crate::model_description::{vr, VARIABLES};
+use fmi2::number::Num;
 use fmi2::uri;
 use fmi2::variables::Values;
 use fmi2::{FmuModel, ResourceDir};
@@ -80,8 +81,10 @@ fn crack(values: &Values) -> CrackLevel {
 /// finding 8).
 fn inputs_text(inputs: &Inputs) -> String {
     format!(
-        "input_speed = {:?} rad/s, input_torque = {:?} N.m, load_torque = {:?} N.m",
-        inputs.input_speed, inputs.input_torque, inputs.load_torque
+        "input_speed = {} rad/s, input_torque = {} N.m, load_torque = {} N.m",
+        Num(inputs.input_speed),
+        Num(inputs.input_torque),
+        Num(inputs.load_torque)
     )
 }
 
@@ -208,9 +211,12 @@ impl FmuModel for GearboxFmu {
         let substeps = (h / self.model.internal_step()).ceil();
         if substeps > MAX_SUBSTEPS_PER_STEP {
             return Err(format!(
-                "communicationStepSize {h:?} s needs {substeps:?} internal steps of {:?} s; one fmi2DoStep takes at most {MAX_SUBSTEPS_PER_STEP:?} (a step of at most {:?} s with this gearbox): split the step",
-                self.model.internal_step(),
-                MAX_SUBSTEPS_PER_STEP * self.model.internal_step()
+                "communicationStepSize {} s needs {} internal steps of {} s; one fmi2DoStep takes at most {} (a step of at most {} s with this gearbox): split the step",
+                Num(h),
+                Num(substeps),
+                Num(self.model.internal_step()),
+                Num(MAX_SUBSTEPS_PER_STEP),
+                Num(MAX_SUBSTEPS_PER_STEP * self.model.internal_step())
             ));
         }
         Ok(())

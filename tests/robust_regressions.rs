@@ -277,19 +277,18 @@ fn implausible_stiffness_is_refused_naming_the_field_and_the_eigen_solver_is_bou
 /// Finding 3: the regular-file check looked at the path and then opened the path again; a
 /// symlink flipped to a FIFO in between made the open block forever. Fixed: the file is opened
 /// first with O_NONBLOCK, then the opened handle's metadata is checked. Here a symlink is
-/// flipped between a gearbox file and a FIFO as fast as possible while it is read 300 times:
-/// every read returns (the gearbox or "not a regular file"), and both outcomes occur.
+/// flipped between a small TOML file and a FIFO as fast as possible while it is read 20 000
+/// times: every read returns (the file's text refused as no gearbox, or "not a regular file"),
+/// and both outcomes occur. The old order (metadata of the path, then open) blocked in 2 of 3
+/// such runs on the shared 2-core machine, after 59 and 2390 reads.
 #[cfg(unix)]
 #[test]
 fn a_symlink_flipped_to_a_fifo_is_refused_without_blocking() {
     use std::sync::atomic::{AtomicBool, Ordering};
     use std::sync::Arc;
     let dir = scratch("fifo");
-    let good = write(
-        &dir,
-        "good.toml",
-        &GearboxDescription::paper().to_toml_string(),
-    );
+    // Read and parsed, then refused as no gearbox (quick: the race needs many reads).
+    let good = write(&dir, "good.toml", "x = 1\n");
     let fifo = dir.join("fifo");
     assert!(std::process::Command::new("mkfifo")
         .arg(&fifo)
@@ -315,13 +314,11 @@ fn a_symlink_flipped_to_a_fifo_is_refused_without_blocking() {
     };
     let (read, refused) = within(Duration::from_secs(60), move || {
         let (mut read, mut refused) = (0, 0);
-        for _ in 0..300 {
+        for _ in 0..20_000 {
             match GearboxDescription::from_file(&link) {
-                Ok(_) => read += 1,
                 Err(e) if e.to_string().contains("not a regular file") => refused += 1,
-                // The link replaced between two calls of rename: not found, once in a while.
-                Err(e) if e.to_string().contains("No such file") => {}
-                Err(e) => panic!("unexpected: {e}"),
+                Err(e) if e.to_string().contains("unknown field") => read += 1,
+                other => panic!("unexpected: {other:?}"),
             }
         }
         (read, refused)
@@ -548,7 +545,7 @@ fn a_too_long_step_is_refused_and_the_instance_stays_usable() {
         assert_eq!(fmu.step(0.0, h), ERROR);
         assert!(started.elapsed() < Duration::from_secs(1));
     }
-    fmu.assert_error_logged(&["1e300 s", "at most 10000000.0", "split the step"]);
+    fmu.assert_error_logged(&["1e300 s", "at most 10000000 ", "split the step"]);
     assert_eq!(fmu.step(0.0, H), OK, "{:?}", fmu.entries());
 }
 
@@ -595,7 +592,7 @@ fn hand_edited_states_are_refused_field_by_field() {
         (
             "input_speed",
             forge(&bytes, &real(123.456), &real(5000.0)),
-            "input_speed = 5000.0 rad/s is above",
+            "input_speed = 5000 rad/s is above",
         ),
     ];
     let victim = Fmu::new("victim");
@@ -632,7 +629,7 @@ fn hand_edited_states_are_refused_field_by_field() {
 fn range_messages_have_no_unit_1_and_extremes_in_exponent_form() {
     let fmu = Fmu::new("messages");
     assert_eq!(fmu.set_real(vr::CRACK_DEPTH, 2.0), ERROR);
-    fmu.assert_error_logged(&["crack_depth = 2.0 is above its maximum 1.0"]);
+    fmu.assert_error_logged(&["crack_depth = 2 is above its maximum 1"]);
     assert_eq!(fmu.set_real(vr::LOAD_TORQUE, 1e300), ERROR);
     let m = fmu.last(ERROR).unwrap();
     assert!(m.contains("load_torque = 1e300 N.m is above"), "{m}");
@@ -697,4 +694,31 @@ fn a_huge_user_string_is_cut_in_the_log() {
     let cut = fmi2::logger::shorten(&text);
     assert!(cut.len() <= fmi2::logger::MAX_MESSAGE_BYTES + 64);
     assert!(cut.contains("bytes cut") && cut.ends_with(&text[text.len() - 100..]));
+}
+
+/// Finding 8: `load_torque` was declared on [0, 10000] N.m, but from about 1190 N.m the
+/// default gearbox's stage-2 meshes deflect past the divergence check's 0.1 mm plausibility
+/// limit, and the error ("spring 35 deflects by ...") did not name the input. Fixed: declared
+/// on [0, 1000] N.m (the default gearbox runs at the top of it), and a divergence names the
+/// inputs it ran with (here: a gearbox with meshes ten times softer, at the same load).
+#[test]
+fn load_torque_range_is_what_the_model_carries_and_a_divergence_names_it() {
+    let fmu = Fmu::new("top load");
+    assert_eq!(fmu.set_real(vr::LOAD_TORQUE, 1000.0), OK);
+    fmu.init();
+    run(&fmu, 0.0, 512, H); // 50 ms: the start transient's peak included
+    let fmu = Fmu::new("over");
+    assert_eq!(fmu.set_real(vr::LOAD_TORQUE, 1001.0), ERROR);
+    fmu.assert_error_logged(&["load_torque = 1001 N.m is above its maximum 1000 N.m"]);
+
+    let dir = scratch("soft");
+    let mut d = GearboxDescription::paper();
+    d.stages[1].lumped.sun_planet_mesh_stiffness = Some(3e7);
+    d.stages[1].lumped.ring_planet_mesh_stiffness = Some(3e7);
+    let file = write(&dir, "soft.toml", &d.to_toml_string());
+    let fmu = Fmu::new("soft");
+    assert_eq!(fmu.set_string(vr::GEARBOX_FILE, &file), OK);
+    assert_eq!(fmu.set_real(vr::LOAD_TORQUE, 1000.0), OK);
+    assert_eq!(fmu.init_status(), ERROR);
+    fmu.assert_error_logged(&["diverged", "load_torque = 1000 N.m"]);
 }

@@ -9,6 +9,8 @@ import textwrap
 import numpy as np
 import pytest
 
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
 from test_robust_helpers import (COL, FMU, H, RATIO, ROOT, SPEED_30HZ, VR, FMICallException,
                                  Gearbox, copy_unzipped, unzip)
 
@@ -395,3 +397,67 @@ def test_the_fmu_writes_no_file(fmu, tmp_path):
                      ("creat", "mkdir", "rename", "unlink", "link", "symlink", "truncate"))]
     assert writes == [], "\n".join(writes)
     assert list(work.iterdir()) == [] and list(tmp.iterdir()) == []
+
+
+# --- Issue 14, finding 5: declared direct feedthrough is computed on fmi2GetReal ------------------
+
+def _companion(name):
+    """A started companion FMU (fmu/<name>.fmu, built by `make fmu`) in step mode, and its value
+    references by name."""
+    path = ROOT / "fmu" / f"{name}.fmu"
+    md = read_model_description(str(path))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path)),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+    slave.instantiate(loggingOn=False)
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    return slave, {v.name: v.valueReference for v in md.modelVariables}, md
+
+
+def _declared_dependencies(md, output):
+    """The names of the inputs an output's ModelStructure entry declares."""
+    unknown = next(u for u in md.outputs if u.variable.name == output)
+    return {v.name for v in unknown.dependencies}
+
+
+@pytest.mark.parametrize("fmu_name, output, inp, value", [
+    ("MagneticBrake", "brake_torque", "shaft_speed", 6.0),
+    ("DcMotor", "shaft_torque", "shaft_speed", 150.0),
+])
+def test_declared_direct_feedthrough_is_computed_at_the_same_point(fmu_name, output, inp, value):
+    """MagneticBrake declares brake_torque, DcMotor shaft_torque, as depending on shaft_speed;
+    both returned the previous step's value when read right after setting the input (the brake
+    235.3 N.m instead of 500), a silent one-step delay for a master that trusts the declaration.
+    Fixed: the output is computed from the new input on fmi2GetReal, without advancing time."""
+    slave, vr, md = _companion(fmu_name)
+    assert inp in _declared_dependencies(md, output)
+    h = 1e-4
+    slave.doStep(0.0, h)
+    old_input = slave.getReal([vr[inp]])[0]
+    before = slave.getReal([vr[output]])[0]
+    slave.setReal([vr[inp]], [value])
+    now = slave.getReal([vr[output]])[0]
+    assert now != before, "the output follows the input at once"
+    if fmu_name == "MagneticBrake":
+        # Static: the characteristic at the new speed and full command (Wouterse 1991,
+        # T = T_c 2 x / (1 + x^2)); at the default critical speed 6 rad/s it is T_c = 500 N.m.
+        t_c, w_c = slave.getReal([vr["critical_torque"], vr["critical_speed"]])
+        x = value / w_c
+        assert now == pytest.approx(t_c * 2 * x / (1 + x * x), rel=1e-12)
+    else:
+        # The coupling torque k twist + c (w_rotor - w_shaft): with the state held, only the
+        # damper's term moves, by -c times the change of the shaft speed.
+        c = slave.getReal([vr["coupling_damping"]])[0]
+        assert now - before == pytest.approx(-c * (value - old_input), rel=1e-9)
+    # The outputs of the next step are unchanged by the extra read.
+    slave.doStep(h, h)
+    other, _, _ = _companion(fmu_name)
+    other.doStep(0.0, h)
+    other.setReal([vr[inp]], [value])
+    other.doStep(h, h)
+    names = [u.variable.name for u in md.outputs]
+    assert slave.getReal([vr[n] for n in names]) == other.getReal([vr[n] for n in names])
+    for s in (slave, other):
+        s.terminate()
+        s.freeInstance()

@@ -4,6 +4,7 @@
 use super::logger::Logger;
 use super::mode::Mode;
 use super::model::{FmuModel, ResourceDir};
+use super::number::Num;
 use super::state_bytes;
 use super::types::fmi2Status;
 use super::variables::{Causality, Kind, Value, Values, Variability, Variable};
@@ -183,13 +184,16 @@ impl<M: FmuModel> Instance<M> {
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Outcome {
         if !start.is_finite() {
             return Err(Fail::error(format!(
-                "startTime must be finite, got {start:?}"
+                "startTime must be finite, got {}",
+                Num(start)
             )));
         }
         if let Some(stop) = stop {
             if stop.is_nan() || stop < start {
                 return Err(Fail::error(format!(
-                    "stopTime {stop:?} must not be before startTime {start:?}"
+                    "stopTime {} must not be before startTime {}",
+                    Num(stop),
+                    Num(start)
                 )));
             }
         }
@@ -349,7 +353,11 @@ impl<M: FmuModel> Instance<M> {
         let x = match value {
             Value::Real(x) => {
                 if !x.is_finite() {
-                    return Err(Fail::error(format!("{} must be finite, got {x:?}", v.name)));
+                    return Err(Fail::error(format!(
+                        "{} must be finite, got {}",
+                        v.name,
+                        Num(*x)
+                    )));
                 }
                 *x
             }
@@ -363,20 +371,23 @@ impl<M: FmuModel> Instance<M> {
             }
         };
         let unit = unit_suffix(v.unit);
-        // `{:?}`: exponent form for extreme numbers (1e300, not 301 digits).
         if let Some(min) = v.min {
             if x < min {
                 return Err(Fail::error(format!(
-                    "{} = {x:?}{unit} is below its minimum {min:?}{unit}",
-                    v.name
+                    "{} = {}{unit} is below its minimum {}{unit}",
+                    v.name,
+                    Num(x),
+                    Num(min)
                 )));
             }
         }
         if let Some(max) = v.max {
             if x > max {
                 return Err(Fail::error(format!(
-                    "{} = {x:?}{unit} is above its maximum {max:?}{unit}",
-                    v.name
+                    "{} = {}{unit} is above its maximum {}{unit}",
+                    v.name,
+                    Num(x),
+                    Num(max)
                 )));
             }
         }
@@ -435,22 +446,27 @@ impl<M: FmuModel> Instance<M> {
     pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
         if !(h > 0.0 && h.is_finite()) {
             return Err(Fail::error(format!(
-                "communicationStepSize must be positive and finite, got {h:?}"
+                "communicationStepSize must be positive and finite, got {}",
+                Num(h)
             )));
         }
         if !t.is_finite() || (t - self.time).abs() > point_tolerance(self.time, h) {
             return Err(Fail::error(format!(
-                "currentCommunicationPoint {t:?} s is not the FMU's time {:?} s (tolerance {:?} s for a step of {h:?} s)",
-                self.time,
-                point_tolerance(self.time, h)
+                "currentCommunicationPoint {} s is not the FMU's time {} s (tolerance {} s for a step of {} s)",
+                Num(t),
+                Num(self.time),
+                Num(point_tolerance(self.time, h)),
+                Num(h)
             )));
         }
         // The clock never goes back (issue 14, finding 6): a step that would end at or before
         // the FMU's time is refused, so every accepted step moves it forward.
         if t + h <= self.time {
             return Err(Fail::error(format!(
-                "a step of {h:?} s from {t:?} s does not move the clock past the FMU's time {:?} s",
-                self.time
+                "a step of {} s from {} s does not move the clock past the FMU's time {} s",
+                Num(h),
+                Num(t),
+                Num(self.time)
             )));
         }
         if let Some(stop) = self.stop_time {
@@ -460,7 +476,10 @@ impl<M: FmuModel> Instance<M> {
                 self.last_successful_time = self.time;
                 self.last_step_status = fmi2Status::fmi2Discard as i32;
                 return Err(Fail::discard(format!(
-                    "a step from {t:?} s by {h:?} s would pass stopTime {stop:?} s"
+                    "a step from {} s by {} s would pass stopTime {} s",
+                    Num(t),
+                    Num(h),
+                    Num(stop)
                 )));
             }
         }
@@ -603,7 +622,7 @@ impl<M: FmuModel> Instance<M> {
         let checked = if Self::calculated(v) {
             match value {
                 Value::Real(x) if !x.is_finite() => {
-                    Err(Fail::error(format!("{} is not finite ({x:?})", v.name)))
+                    Err(Fail::error(format!("{} is not finite ({x})", v.name)))
                 }
                 Value::String(s) if s.contains('\0') => {
                     Err(Fail::error(format!("{} contains a NUL character", v.name)))
@@ -686,15 +705,18 @@ impl<M: FmuModel> Instance<M> {
         }
         if snap.time < snap.start_time || snap.last_successful_time < snap.start_time {
             return Err(format!(
-                "its time {:?} s or last successful time {:?} s is before its start time {:?} s",
-                snap.time, snap.last_successful_time, snap.start_time
+                "its time {} s or last successful time {} s is before its start time {} s",
+                Num(snap.time),
+                Num(snap.last_successful_time),
+                Num(snap.start_time)
             ));
         }
         if let Some(stop) = snap.stop_time {
             if stop.is_nan() || stop < snap.start_time {
                 return Err(format!(
-                    "its stop time {stop:?} s is before its start time {:?} s",
-                    snap.start_time
+                    "its stop time {} s is before its start time {} s",
+                    Num(stop),
+                    Num(snap.start_time)
                 ));
             }
         }

@@ -14,6 +14,7 @@ pub mod instance;
 pub mod logger;
 pub mod mode;
 pub mod model;
+pub mod number;
 pub mod state_bytes;
 pub mod types;
 pub mod uri;

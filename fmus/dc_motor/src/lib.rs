@@ -9,6 +9,7 @@
 
 #![deny(unsafe_code)]
 
+use fmi2::number::Num;
 use fmi2::variables::{Values, Variable};
 use fmi2::{FmuModel, ResourceDir};
 use serde::{Deserialize, Serialize};
@@ -298,8 +299,11 @@ impl FmuModel for DcMotor {
         let substeps = (h / self.h_max).ceil();
         if substeps > MAX_SUBSTEPS_PER_STEP {
             return Err(format!(
-                "communicationStepSize {h:?} s needs {substeps:?} internal steps of {:?} s; one fmi2DoStep takes at most {MAX_SUBSTEPS_PER_STEP:?}: split the step",
-                self.h_max
+                "communicationStepSize {} s needs {} internal steps of {} s; one fmi2DoStep takes at most {}: split the step",
+                Num(h),
+                Num(substeps),
+                Num(self.h_max),
+                Num(MAX_SUBSTEPS_PER_STEP)
             ));
         }
         Ok(())

@@ -1,6 +1,7 @@
 //! Validation rules. Each rule names the field it checks and says why the value is refused; the
 //! tests in `tests/description.rs` break each rule once.
 
+use super::error::Num;
 use super::*;
 use std::f64::consts::PI;
 
@@ -13,10 +14,13 @@ fn err(field: impl Into<String>, reason: impl Into<String>) -> Check {
 /// A strictly positive, finite number.
 fn positive(field: &str, value: f64) -> Check {
     if !value.is_finite() {
-        return err(field, format!("must be a finite number, got {value:?}"));
+        return err(
+            field,
+            format!("must be a finite number, got {}", Num(value)),
+        );
     }
     if value <= 0.0 {
-        return err(field, format!("must be positive, got {value:?}"));
+        return err(field, format!("must be positive, got {}", Num(value)));
     }
     Ok(())
 }
@@ -24,12 +28,15 @@ fn positive(field: &str, value: f64) -> Check {
 /// A finite number in [lo, hi].
 fn within(field: &str, value: f64, lo: f64, hi: f64) -> Check {
     if !value.is_finite() {
-        return err(field, format!("must be a finite number, got {value:?}"));
+        return err(
+            field,
+            format!("must be a finite number, got {}", Num(value)),
+        );
     }
     if value < lo || value > hi {
         return err(
             field,
-            format!("must lie in [{lo:?}, {hi:?}], got {value:?}"),
+            format!("must lie in [{}, {}], got {}", Num(lo), Num(hi), Num(value)),
         );
     }
     Ok(())
@@ -431,10 +438,16 @@ fn lumped(at: &str, l: &Lumped) -> Check {
 /// A finite number, zero or above.
 fn non_negative(field: &str, value: f64) -> Check {
     if !value.is_finite() {
-        return err(field, format!("must be a finite number, got {value:?}"));
+        return err(
+            field,
+            format!("must be a finite number, got {}", Num(value)),
+        );
     }
     if value < 0.0 {
-        return err(field, format!("must be zero or positive, got {value:?}"));
+        return err(
+            field,
+            format!("must be zero or positive, got {}", Num(value)),
+        );
     }
     Ok(())
 }
