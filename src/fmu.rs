@@ -24,9 +24,11 @@ pub struct GearboxState {
 }
 
 /// Most internal steps one fmi2DoStep takes. A step is refused up front above it, leaving the
-/// instance usable (issue 14, finding 11), so that no single call blocks the host for long: at
-/// the measured 0.66 us per substep of the default gearbox (docs/robustness.md) 1e7 substeps
-/// are about 7 s of wall time and 65 s simulated; longer intervals are stepped in pieces.
+/// instance usable (issue 14, finding 11), so that no single call blocks the host for long: a
+/// substep of the default gearbox takes 0.66 us on a quiet machine (issue 14's measurement) to
+/// 1.37 us on the shared 2-core one under load (a 10 s step: 2.0 s of wall time,
+/// docs/robustness.md), so 1e7 substeps are 7 to 14 s of wall time and 68 s simulated; longer
+/// intervals are stepped in pieces.
 pub const MAX_SUBSTEPS_PER_STEP: f64 = 1e7;
 
 /// Reads the gearbox: `gearbox_file` (a path or a file:// URI), or when it is empty the built-in

@@ -191,12 +191,25 @@ def test_brake_torque_balances_the_motor_torque_through_the_ratio(run, gearbox):
     # The connections carry exactly what the other side sent (sampled before or after the
     # exchange, depending on the master).
     lag = run["input_lag"]
-    for src, dst in [
-        ("brake.brake_torque", "gearbox.load_torque"),
-        ("motor.shaft_torque", "gearbox.input_torque"),
-        ("gearbox.output_shaft_speed", "brake.shaft_speed"),
-    ]:
-        assert np.array_equal(run[dst][lag:], run[src][: N - lag]), (src, dst)
+    assert np.array_equal(run["brake.shaft_speed"][lag:], run["gearbox.output_shaft_speed"][: N - lag])
+    if lag == 1:
+        # libcosim samples before the exchange: each torque as it was passed on.
+        for src, dst in [("brake.brake_torque", "gearbox.load_torque"),
+                         ("motor.shaft_torque", "gearbox.input_torque")]:
+            assert np.array_equal(run[dst][1:], run[src][:-1]), (src, dst)
+    else:
+        # Ecos samples after the exchange, and an output with declared direct feedthrough is
+        # recomputed when its input is set (docs/fmi.md): the torques sampled already follow
+        # the speeds passed in that exchange, while the gearbox received them as they were at
+        # the end of the step, with the previous speeds. The brake is static: what the gearbox
+        # got is the previous sample. The motor's coupling torque k twist + c (w_rotor - w)
+        # differs from its sample by c times the change of the shaft speed w it was sent.
+        assert np.array_equal(run["gearbox.load_torque"][1:], run["brake.brake_torque"][:-1])
+        c = build_ssp.start_values(ROOT / "fmu" / "DcMotor.fmu")["coupling_damping"]
+        w = run["gearbox.input_shaft_speed"]
+        sent = run["motor.shaft_torque"][1:] + c * np.diff(w)
+        scale = np.abs(run["gearbox.input_torque"]).max()
+        assert np.abs(run["gearbox.input_torque"][1:] - sent).max() <= 1e-12 * scale
     # Kinematics: output speed = input speed / ratio.
     w_in = run["gearbox.input_shaft_speed"][STEADY].mean()
     w_out = run["gearbox.output_shaft_speed"][STEADY].mean()
