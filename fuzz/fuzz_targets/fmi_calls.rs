@@ -14,13 +14,13 @@
 //! readable.
 #![no_main]
 
-use libfuzzer_sys::arbitrary::{self, Arbitrary};
-use libfuzzer_sys::fuzz_target;
-use planetary_gearbox::description::GearboxDescription;
-use planetary_gearbox::model_description::GUID;
 use fmi2::state_bytes;
 use fmi2::types::*;
+use gearbox_model::description::GearboxDescription;
+use libfuzzer_sys::arbitrary::{self, Arbitrary};
+use libfuzzer_sys::fuzz_target;
 use planetary_gearbox::c_api::*;
+use planetary_gearbox::model_description::GUID;
 use std::ffi::{c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
