@@ -1,7 +1,7 @@
 //! The FMI layer is generic: a toy model (not the gearbox) goes through the same entry points.
 //! It shows the panic boundary (a panic in the model becomes fmi2Error with a log message and the
 //! error state, never an unwind into C) and the divergence check (a NaN output is reported, not
-//! returned).
+//! returned), and the model's notices reaching the importer's log.
 
 mod fmi_common;
 
@@ -9,12 +9,13 @@ use fmi2::entry;
 use fmi2::model::ResourceDir;
 use fmi2::types::*;
 use fmi2::variables::*;
-use fmi2::FmuModel;
+use fmi2::{FmuModel, Notice};
 use fmi_common::{callbacks, Log, ERROR, OK};
 use std::ffi::CString;
 
 struct Toy {
     y: f64,
+    notices: Vec<Notice>,
 }
 
 const TOY_VARIABLES: &[Variable] = &[
@@ -28,7 +29,7 @@ const TOY_VARIABLES: &[Variable] = &[
         min: Some(-100.0),
         max: Some(100.0),
         unit: "",
-        description: "input; 13 makes the model panic, 7 makes it diverge",
+        description: "input; 13 makes the model panic, 7 makes it diverge, 3 makes it warn",
     },
     Variable {
         name: "y",
@@ -48,11 +49,15 @@ impl FmuModel for Toy {
     const MODEL_IDENTIFIER: &'static str = "Toy";
     const GUID: &'static str = "{toy}";
     const VARIABLES: &'static [Variable] = TOY_VARIABLES;
-    const LOG_CATEGORIES: &'static [&'static str] = &["logEvents", "logStatusError"];
+    const LOG_CATEGORIES: &'static [&'static str] =
+        &["logEvents", "logStatusWarning", "logStatusError"];
     type State = f64;
 
     fn build(_: &Values, _: &ResourceDir) -> Result<Self, String> {
-        Ok(Toy { y: 0.0 })
+        Ok(Toy {
+            y: 0.0,
+            notices: Vec::new(),
+        })
     }
     fn update_parameters(&mut self, _: &Values) -> Result<(), String> {
         Ok(())
@@ -66,6 +71,13 @@ impl FmuModel for Toy {
         if u == 13.0 {
             panic!("the toy model panicked on purpose");
         }
+        if u == 3.0 {
+            self.notices.push(Notice::Warning(format!(
+                "u = 3 at t = {t} s, a warning on purpose"
+            )));
+            self.notices
+                .push(Notice::Event("an event on purpose".into()));
+        }
         self.y = if u == 7.0 { f64::NAN } else { u * (t + h) };
         values.set_real(TOY_VARIABLES, 2, self.y);
         Ok(())
@@ -75,6 +87,9 @@ impl FmuModel for Toy {
     }
     fn restore(&mut self, y: &f64) {
         self.y = *y;
+    }
+    fn take_notices(&mut self) -> Vec<Notice> {
+        std::mem::take(&mut self.notices)
     }
 }
 
@@ -190,4 +205,42 @@ fn a_state_of_one_fmu_is_refused_by_another() {
         g.assert_error_logged(&["belongs to the FMU with GUID {toy}"]);
         entry::free_instance::<Toy>(c);
     }
+}
+
+#[test]
+fn a_notice_of_the_model_is_logged_with_its_status_and_the_step_succeeds() {
+    let log = Log::default();
+    let c = toy(&log);
+    set_u(c, 3.0);
+    assert_eq!(unsafe { entry::do_step::<Toy>(c, 0.0, 0.5, 1) }, OK);
+    assert_eq!(get_y(c), (OK, 1.5));
+    {
+        let e = log.entries.lock().unwrap();
+        let warning = e
+            .iter()
+            .find(|e| e.status == fmi2Status::fmi2Warning)
+            .expect("the warning was logged");
+        assert_eq!(warning.category, "logStatusWarning");
+        assert_eq!(warning.message, "u = 3 at t = 0 s, a warning on purpose");
+        // Debug logging is off (toy() instantiates with loggingOn = false): the status
+        // categories are on, logEvents is not.
+        assert!(!e.iter().any(|e| e.message == "an event on purpose"));
+    }
+    // Taken once: the next step (u still 3) raises its own, not the old ones again.
+    assert_eq!(unsafe { entry::do_step::<Toy>(c, 0.5, 0.5, 1) }, OK);
+    let e = log.entries.lock().unwrap();
+    let warnings: Vec<_> = e
+        .iter()
+        .filter(|e| e.status == fmi2Status::fmi2Warning)
+        .map(|e| e.message.clone())
+        .collect();
+    assert_eq!(
+        warnings,
+        [
+            "u = 3 at t = 0 s, a warning on purpose",
+            "u = 3 at t = 0.5 s, a warning on purpose"
+        ]
+    );
+    drop(e);
+    unsafe { entry::free_instance::<Toy>(c) };
 }

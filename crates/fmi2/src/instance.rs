@@ -3,7 +3,7 @@
 
 use super::logger::Logger;
 use super::mode::Mode;
-use super::model::{FmuModel, ResourceDir};
+use super::model::{FmuModel, Notice, ResourceDir};
 use super::state_bytes;
 use super::types::fmi2Status;
 use super::variables::{Causality, Kind, Value, Values, Variability, Variable};
@@ -131,12 +131,25 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         let model = self.model.as_mut().expect("built above");
-        model
-            .initialize(&mut self.values, self.start_time)
-            .map_err(Fail::error)?;
+        let initialized = model.initialize(&mut self.values, self.start_time);
+        self.log_notices();
+        initialized.map_err(Fail::error)?;
         self.check_outputs_finite("the initial outputs")?;
         self.needs_init = false;
         Ok(())
+    }
+
+    /// Logs what the model has to say (FmuModel::take_notices).
+    fn log_notices(&mut self) {
+        let Some(model) = self.model.as_mut() else {
+            return;
+        };
+        for notice in model.take_notices() {
+            match notice {
+                Notice::Warning(m) => self.logger.log(fmi2Status::fmi2Warning, &m),
+                Notice::Event(m) => self.logger.log(fmi2Status::fmi2OK, &m),
+            }
+        }
     }
 
     fn check_outputs_finite(&self, when: &str) -> Outcome {
@@ -364,12 +377,14 @@ impl<M: FmuModel> Instance<M> {
                     if let Err(e) = model.update_parameters(&self.values) {
                         self.values = before;
                         let _ = model.update_parameters(&self.values);
+                        self.log_notices();
                         return Err(Fail::error(e));
                     }
                 }
             }
             _ => self.needs_init = true,
         }
+        self.log_notices();
         Ok(())
     }
 
@@ -399,7 +414,9 @@ impl<M: FmuModel> Instance<M> {
         let model = self.model.as_mut().expect("built in step mode");
         self.previous_outputs.clone_from(&self.values.values);
         // Step from the master's clock (within the tolerance above) by exactly its h.
-        if let Err(e) = model.do_step(&mut self.values, t, h) {
+        let stepped = model.do_step(&mut self.values, t, h);
+        self.log_notices();
+        if let Err(e) = stepped {
             self.values.values.clone_from(&self.previous_outputs);
             self.mode = Mode::Error;
             return Err(Fail::error(e));

@@ -11,6 +11,16 @@ use std::path::PathBuf;
 /// resourceLocation, `Err` with the reason when it gave one that is not a usable file URI.
 pub type ResourceDir = Result<Option<PathBuf>, String>;
 
+/// A message a model has for the importer's log, beyond the status of the call that raised it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Notice {
+    /// Something the user should act on (a likely wiring mistake, an unstable coupling); logged
+    /// with status fmi2Warning under logStatusWarning. The call itself still succeeds.
+    Warning(String),
+    /// Something worth knowing (a filter redesigned for a new step); logged under logEvents.
+    Event(String),
+}
+
 pub trait FmuModel: Sized + 'static {
     /// The generated tables of this model's `modelDescription/<MODEL_IDENTIFIER>.xml`.
     const MODEL_IDENTIFIER: &'static str;
@@ -42,5 +52,11 @@ pub trait FmuModel: Sized + 'static {
     /// `restore` takes it: dimensions, finite values. Default: every state of the type fits.
     fn check_state(&self, _state: &Self::State) -> Result<(), String> {
         Ok(())
+    }
+
+    /// The notices raised since the last time they were taken. The FMI layer takes them after
+    /// every call into the model and logs them. Default: none (an empty Vec does not allocate).
+    fn take_notices(&mut self) -> Vec<Notice> {
+        Vec::new()
     }
 }
