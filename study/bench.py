@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import tempfile
 import time
 from pathlib import Path
 
@@ -17,7 +18,7 @@ import numpy as np
 from study.cases import HEALTHY
 from study.cli import DEFAULT_ANALYSED, DEFAULT_DISCARD, DEFAULT_FMU, DEFAULT_FS, DEFAULT_SUN_TORQUE
 from study.gearbox import load_gearbox
-from study.runner import RunSettings, run_fmu
+from study.runner import ExtractedFmu, FmuPayload, RunSettings, run_fmu
 
 
 def main(argv=None) -> int:
@@ -26,7 +27,8 @@ def main(argv=None) -> int:
     p.add_argument("--analysed", type=float, default=DEFAULT_ANALYSED)
     p.add_argument("--repeat", type=int, default=3)
     a = p.parse_args(argv)
-    payload = a.fmu.read_bytes()
+    tmp = tempfile.TemporaryDirectory(prefix="study-bench-")
+    fmu = ExtractedFmu(FmuPayload(a.fmu.read_bytes()), tmp.name)  # unpacked once, as on a worker
     f = load_gearbox(a.fmu).characteristic(30.0)
     result = {}
     samples = {}
@@ -39,7 +41,7 @@ def main(argv=None) -> int:
         times = []
         for _ in range(a.repeat):
             t0 = time.perf_counter()
-            samples[driver] = run_fmu(HEALTHY, s, payload)
+            samples[driver] = run_fmu(HEALTHY, s, fmu)
             times.append(time.perf_counter() - t0)
         result[driver] = {"best_s": min(times), "all_s": times, "simulated_s": s.stop_time}
         print(f"{driver:>13}: best {min(times):.3f} s of {a.repeat} for {s.stop_time:g} s simulated")

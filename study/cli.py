@@ -18,7 +18,7 @@ from study import cases as cs
 from study.claims import FAILS, HOLDS, evaluate_claims
 from study.evaluate import column_order, evaluate
 from study.gearbox import Gearbox, GearboxError, load_gearbox
-from study.runner import RunSettings, Runner, run_fmu
+from study.runner import FmuPayload, RunSettings, Runner, run_fmu
 from study.sweep import run_sweep
 
 # Defaults and where they come from (docs/study.md repeats them).
@@ -112,19 +112,22 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
     analysed = cfg.analysed or (QUICK_ANALYSED if cfg.quick else DEFAULT_ANALYSED)
-    payload = None
+    fmu_bytes = None
     if runner is None:
         runner = run_fmu
         if not Path(cfg.fmu).is_file():
             print(f"error: FMU {cfg.fmu} not found (build it with `make fmu`)", file=sys.stderr)
             return 2
-        payload = Path(cfg.fmu).read_bytes()
+        fmu_bytes = Path(cfg.fmu).read_bytes()
     if gearbox is None:
         try:
             gearbox = load_gearbox(Path(cfg.fmu), cfg.gearbox)
         except GearboxError as e:
             print(f"error: {e}", file=sys.stderr)
             return 2
+    payload = None
+    if fmu_bytes is not None:
+        payload = FmuPayload(fmu_bytes, Path(cfg.gearbox).read_text() if cfg.gearbox else None)
     freqs = gearbox.characteristic(cfg.input_hz)
     if 3 * freqs["f_m1"] + freqs["f_g"] >= cfg.fs / 2:
         print(f"error: 3 f_m1 + f_g = {3 * freqs['f_m1'] + freqs['f_g']:g} Hz is above the Nyquist "
@@ -139,7 +142,6 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
         analysed=analysed,
         input_speed=2 * math.pi * cfg.input_hz,
         load_torque=load_torque,
-        gearbox_text=Path(cfg.gearbox).read_text() if cfg.gearbox else None,
         driver=cfg.driver,
         oversample=cfg.oversample,
     )

@@ -1,7 +1,9 @@
 """Runs one case as an FMI 2.0 co-simulation of the FMU with fmpy, on whatever dask worker gets it.
 
-The FMU (and the gearbox file, if any) travel as bytes, so a worker needs no shared file system:
-each run writes them into its own temporary directory, extracts the FMU there and removes it after.
+The FMU (and the gearbox file, if any) travel as bytes (`FmuPayload`), so a worker needs no
+shared file system: each worker process unpacks them once (`ExtractedFmu`, made by the worker
+plugin of study/sweep.py) and every case it runs reuses that folder and the model description read
+there. Only fmpy's public API is used.
 
 Two drivers, both fmpy co-simulation with a fixed communication step of 1/(fs * oversample):
 - "slave": fmpy's low-level FMU2Slave (instantiate, set parameters, doStep + getReal per step);
@@ -18,10 +20,10 @@ anti-alias filter would do. `oversample = 1` gives the raw point samples.
 
 from __future__ import annotations
 
+import hashlib
 import math
 import os
 import socket
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -52,7 +54,6 @@ class RunSettings:
     analysed: float  # analysed length kept after the transient, s
     input_speed: float  # rad/s
     load_torque: float | None = None  # N.m; None: the FMU's default
-    gearbox_text: str | None = None  # TOML given with --gearbox (None: the FMU's built-in)
     driver: str = "slave"
     outputs: tuple[str, ...] = field(default=CARRIER_OUTPUTS + SHAFT_OUTPUTS)
     oversample: int = 8  # FMU steps per output sample (anti-aliasing; see the module doc)
@@ -92,7 +93,43 @@ class RunSettings:
         return self.n_steps * self.step
 
 
-Runner = Callable[[Case, RunSettings, bytes | None], dict[str, np.ndarray]]
+@dataclass(frozen=True)
+class FmuPayload:
+    """What a worker needs besides the code: the FMU's bytes and the `--gearbox` text, if any."""
+
+    fmu: bytes
+    gearbox_text: str | None = None  # TOML given with --gearbox (None: the FMU's built-in)
+
+    @property
+    def digest(self) -> str:
+        """SHA-256 of the FMU and the gearbox text: names the unpacked copy on a worker."""
+        h = hashlib.sha256(self.fmu)
+        h.update(b"\0" + (self.gearbox_text or "").encode())
+        return h.hexdigest()
+
+
+class ExtractedFmu:
+    """The payload unpacked once into `directory`: the FMU extracted, its model description read
+    and the gearbox file written. Every case run in the process shares it (read only)."""
+
+    def __init__(self, payload: FmuPayload, directory: str | Path):
+        from fmpy import extract, read_model_description
+
+        self.directory = Path(directory)
+        self.directory.mkdir(parents=True, exist_ok=True)
+        fmu_path = self.directory / "model.fmu"
+        fmu_path.write_bytes(payload.fmu)
+        self.unzip_dir = str(extract(str(fmu_path), unzipdir=str(self.directory / "unzipped")))
+        self.description = read_model_description(str(fmu_path))
+        self.variables = {v.name: v for v in self.description.modelVariables}
+        self.gearbox_path: str | None = None
+        if payload.gearbox_text is not None:
+            path = self.directory / "gearbox.toml"
+            path.write_text(payload.gearbox_text)
+            self.gearbox_path = str(path)
+
+
+Runner = Callable[[Case, RunSettings, ExtractedFmu | None], dict[str, np.ndarray]]
 
 
 def _start_values(case: Case, settings: RunSettings, gearbox_path: str | None) -> dict[str, object]:
@@ -106,20 +143,19 @@ def _start_values(case: Case, settings: RunSettings, gearbox_path: str | None) -
     return values
 
 
-def _run_slave(fmu_path: str, unzip_dir: str, start: dict, settings: RunSettings) -> np.ndarray:
-    from fmpy import read_model_description
+def _run_slave(fmu: ExtractedFmu, start: dict, settings: RunSettings) -> np.ndarray:
     from fmpy.fmi2 import FMU2Slave
 
-    md = read_model_description(fmu_path)
+    md = fmu.description
     if md.coSimulation is None:
         raise CaseFailed("the FMU has no co-simulation interface")
-    by_name = {v.name: v for v in md.modelVariables}
+    by_name = fmu.variables
     missing = [n for n in list(start) + list(settings.outputs) if n not in by_name]
     if missing:
         raise CaseFailed(f"the FMU has no variable(s) {', '.join(missing)}")
     slave = FMU2Slave(
         guid=md.guid,
-        unzipDirectory=unzip_dir,
+        unzipDirectory=fmu.unzip_dir,
         modelIdentifier=md.coSimulation.modelIdentifier,
         instanceName="study",
     )
@@ -148,15 +184,16 @@ def _run_slave(fmu_path: str, unzip_dir: str, start: dict, settings: RunSettings
 def _step_loop(slave, vrs: list[int], settings: RunSettings) -> np.ndarray:
     """doStep + getReal for every sample, written straight into a preallocated array.
 
-    Calls the C functions fmpy has loaded (FMU2Slave._functions) with ctypes arrays built once,
-    instead of FMU2Slave.doStep/getReal, which build new arrays and lists on every call; the
-    status of every call is checked as fmpy does (above fmi2Warning is an error)."""
+    Calls fmpy's public wrappers of the C functions (FMU2Slave.fmi2DoStep, .fmi2GetReal) with
+    ctypes arrays built once, instead of FMU2Slave.doStep/getReal, which build new arrays and
+    lists on every call. fmpy checks every status (above fmi2Warning raises FMICallException)."""
     from ctypes import POINTER, c_double, cast
 
-    from fmpy.fmi2 import fmi2Real, fmi2True, fmi2ValueReference, fmi2Warning
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import fmi2True, fmi2ValueReference
 
-    do_step = slave._functions["fmi2DoStep"]
-    get_real = slave._functions["fmi2GetReal"]
+    do_step = slave.fmi2DoStep
+    get_real = slave.fmi2GetReal
     n = len(vrs)
     vr_arr = (fmi2ValueReference * n)(*vrs)
     out = np.empty((settings.n_steps, n), dtype=np.float64)
@@ -164,56 +201,48 @@ def _step_loop(slave, vrs: list[int], settings: RunSettings) -> np.ndarray:
     row_bytes = n * np.dtype(np.float64).itemsize
     h = settings.step
     comp = slave.component
-    for k in range(settings.n_steps):
-        # The time is computed from the step index so that it does not drift.
-        status = do_step(comp, fmi2Real(k * h), fmi2Real(h), fmi2True)
-        if status > fmi2Warning:
-            raise CaseFailed(f"fmi2DoStep at t = {k * h:.6g} s returned status {status}")
-        status = get_real(comp, vr_arr, n, cast(base + k * row_bytes, POINTER(c_double)))
-        if status > fmi2Warning:
-            raise CaseFailed(f"fmi2GetReal at t = {(k + 1) * h:.6g} s returned status {status}")
+    k = 0
+    try:
+        for k in range(settings.n_steps):
+            # The time is computed from the step index so that it does not drift.
+            do_step(comp, k * h, h, fmi2True)
+            get_real(comp, vr_arr, n, cast(base + k * row_bytes, POINTER(c_double)))
+    except FMICallException as e:
+        raise CaseFailed(f"{e.function} in step {k} (t = {k * h:.6g} s) returned status {e.status}") from e
     return out
 
 
-def _run_simulate_fmu(fmu_path: str, unzip_dir: str, start: dict, settings: RunSettings) -> np.ndarray:
+def _run_simulate_fmu(fmu: ExtractedFmu, start: dict, settings: RunSettings) -> np.ndarray:
     from fmpy import simulate_fmu
 
     h = settings.step
     res = simulate_fmu(
-        unzip_dir,
+        fmu.unzip_dir,
         start_values=start,
         stop_time=settings.stop_time,
         step_size=h,
         output_interval=h,
         output=list(settings.outputs),
         fmi_type="CoSimulation",
+        model_description=fmu.description,
     )
     # Row 0 is t = 0; the rest are the communication points h, 2h, ...
     out = np.column_stack([res[n] for n in settings.outputs])[1:]
     return out
 
 
-def run_fmu(case: Case, settings: RunSettings, fmu_bytes: bytes | None) -> dict[str, np.ndarray]:
-    """Simulates `case` and returns the analysed window (transient dropped) of every output."""
-    from fmpy import extract
-
-    if fmu_bytes is None:
+def run_fmu(case: Case, settings: RunSettings, fmu: ExtractedFmu | None) -> dict[str, np.ndarray]:
+    """Simulates `case` on the unpacked FMU and returns the analysed window (transient dropped)
+    of every output."""
+    if fmu is None:
         raise CaseFailed("no FMU was given to the runner")
-    with tempfile.TemporaryDirectory(prefix="study-") as tmp:
-        fmu_path = os.path.join(tmp, "model.fmu")
-        Path(fmu_path).write_bytes(fmu_bytes)
-        unzip_dir = extract(fmu_path, unzipdir=os.path.join(tmp, "unzipped"))
-        gearbox_path = None
-        if settings.gearbox_text is not None:
-            gearbox_path = os.path.join(tmp, "gearbox.toml")
-            Path(gearbox_path).write_text(settings.gearbox_text)
-        start = _start_values(case, settings, gearbox_path)
-        if settings.driver == "slave":
-            out = _run_slave(fmu_path, unzip_dir, start, settings)
-        elif settings.driver == "simulate_fmu":
-            out = _run_simulate_fmu(fmu_path, unzip_dir, start, settings)
-        else:
-            raise CaseFailed(f"unknown driver {settings.driver!r} (slave or simulate_fmu)")
+    start = _start_values(case, settings, fmu.gearbox_path)
+    if settings.driver == "slave":
+        out = _run_slave(fmu, start, settings)
+    elif settings.driver == "simulate_fmu":
+        out = _run_simulate_fmu(fmu, start, settings)
+    else:
+        raise CaseFailed(f"unknown driver {settings.driver!r} (slave or simulate_fmu)")
     if out.shape[0] < settings.n_steps:
         raise CaseFailed(f"{out.shape[0]} steps came back, {settings.n_steps} needed")
     out = decimate_to_fs(out[: settings.n_steps], settings.oversample)
@@ -235,11 +264,11 @@ def decimate_to_fs(steps: np.ndarray, oversample: int) -> np.ndarray:
     return decimate(shifted, oversample, ftype="fir", axis=0, zero_phase=True)[: steps.shape[0] // oversample]
 
 
-def timed_run(runner: Runner, case: Case, settings: RunSettings, payload: bytes | None) -> dict:
+def timed_run(runner: Runner, case: Case, settings: RunSettings, fmu: ExtractedFmu | None) -> dict:
     """What a dask task returns: the signals, the run's own wall time and where it ran.
     Non-finite samples fail the case (they would poison every indicator)."""
     t0 = time.perf_counter()
-    signals = runner(case, settings, payload)
+    signals = runner(case, settings, fmu)
     wall = time.perf_counter() - t0
     for name in CARRIER_OUTPUTS:
         if name not in signals:

@@ -4,18 +4,32 @@ Default: a LocalCluster on this machine, worker processes with one thread each, 
 as cores (each FMU run is single-threaded, so more threads per worker would only contend).
 `scheduler` connects to an existing cluster instead. A failed case is recorded with its
 parameters and the error; the other cases go on.
+
+The scheduler and workers need only the third-party packages of requirements.txt, not this
+package and not the submitter's files (docs/study.md, "On a cluster"):
+- the code travels pickled by value (cloudpickle): every task is wrapped in `ByValue`, so the
+  scheduler and the workers rebuild the study's functions and classes from the task itself;
+- the FMU travels in a worker plugin (`FmuPlugin`): the scheduler hands it to every worker,
+  present or joining later, and its `setup` unpacks the FMU once per worker process.
 """
 
 from __future__ import annotations
 
+import functools
 import logging
 import os
+import shutil
+import sys
 import time
 import traceback
 from dataclasses import dataclass, field
+from pathlib import Path
+
+import cloudpickle
+from distributed.diagnostics.plugin import WorkerPlugin
 
 from study.cases import Case
-from study.runner import Runner, RunSettings, timed_run
+from study.runner import ExtractedFmu, FmuPayload, Runner, RunSettings, timed_run
 
 
 @dataclass
@@ -40,11 +54,68 @@ def _failure(case: Case, exc: BaseException) -> dict:
     }
 
 
+class FmuPlugin(WorkerPlugin):
+    """The FMU for every worker: `setup` runs once in each worker process (and in each worker that
+    joins later) and unpacks the payload into the worker's local directory; `teardown` removes it."""
+
+    def __init__(self, payload: FmuPayload):
+        self.payload = payload
+        self.name = f"planetary-gearbox-fmu-{payload.digest[:16]}"
+        self.fmu: ExtractedFmu | None = None
+
+    def setup(self, worker) -> None:
+        self.fmu = ExtractedFmu(self.payload, Path(worker.local_directory) / self.name)
+
+    def teardown(self, worker) -> None:
+        if self.fmu is not None:
+            shutil.rmtree(self.fmu.directory, ignore_errors=True)
+
+
+def run_case(runner: Runner, case: Case, settings: RunSettings, plugin: str | None) -> dict:
+    """The task: one case on the FMU that the worker plugin `plugin` unpacked in this process."""
+    fmu = None
+    if plugin is not None:
+        from distributed import get_worker
+
+        fmu = get_worker().plugins[plugin].fmu
+    result = timed_run(runner, case, settings, fmu)
+    result["fmu_dir"] = str(fmu.directory) if fmu is not None else None
+    return result
+
+
+class ByValue:
+    """A callable that pickles as `cloudpickle.loads(<its cloudpickle bytes>)`.
+
+    dask pickles a task graph with the standard pickler, which refers to the study's functions by
+    module name, so a scheduler without this package cannot even read the graph. Wrapped, the
+    graph refers only to cloudpickle; the bytes carry the code of the study package by value."""
+
+    def __init__(self, fn):
+        self.fn = fn
+
+    def __call__(self, *args, **kwargs):
+        return self.fn(*args, **kwargs)
+
+    def __reduce__(self):
+        return cloudpickle.loads, (cloudpickle.dumps(self.fn),)
+
+
+def ship_code_by_value() -> None:
+    """From now on cloudpickle copies the study package's code into what it pickles. Each loaded
+    submodule is named too: dask picks cloudpickle for an object (the worker plugin) only when
+    the object's own module is in cloudpickle's registry."""
+    package = __name__.partition(".")[0]
+    registered = set(cloudpickle.list_registry_pickle_by_value())
+    for name, module in list(sys.modules.items()):
+        if (name == package or name.startswith(package + ".")) and name not in registered:
+            cloudpickle.register_pickle_by_value(module)
+
+
 def run_sweep(
     cases: list[Case],
     settings: RunSettings,
     runner: Runner,
-    payload: bytes | None,
+    payload: FmuPayload | None,
     scheduler: str | None = None,
     n_workers: int | None = None,
     processes: bool = True,
@@ -74,10 +145,17 @@ def run_sweep(
         out.n_threads = sum(nthreads.values())
         out.scheduler = client.scheduler.address
         t1 = time.perf_counter()
-        shipped = client.scatter(payload, broadcast=True) if payload is not None else None
+        ship_code_by_value()
+        plugin = None
+        if payload is not None:
+            plugin = FmuPlugin(payload)
+            client.register_plugin(plugin)
+        plugin_name = plugin.name if plugin is not None else None
         futures = {
             client.submit(
-                timed_run, runner, case, settings, shipped, key=f"case-{case.case_id}", pure=False
+                ByValue(functools.partial(run_case, runner, case, settings, plugin_name)),
+                key=f"case-{case.case_id}",
+                pure=False,
             ): case
             for case in cases
         }
@@ -100,6 +178,8 @@ def run_sweep(
         if bar is not None:
             bar.close()
         out.sweep_wall_s = time.perf_counter() - t1
+        if plugin is not None:
+            client.unregister_worker_plugin(plugin.name)
     finally:
         client.close()
         if cluster is not None:

@@ -14,7 +14,7 @@ import numpy as np
 
 from study.cases import Case
 from study.gearbox import Gearbox, StageTeeth
-from study.runner import CARRIER_OUTPUTS, SHAFT_OUTPUTS, CaseFailed, RunSettings
+from study.runner import CARRIER_OUTPUTS, SHAFT_OUTPUTS, CaseFailed, ExtractedFmu, RunSettings
 
 PAPER_TEETH = Gearbox(
     name="synthetic",
@@ -37,7 +37,7 @@ class SyntheticRunner:
     fail_labels: tuple[str, ...] = ()  # cases that raise, to test failure handling
     crack_gain: float = 1.0  # 0: the crack leaves no trace (the claims must then fail)
 
-    def __call__(self, case: Case, settings: RunSettings, payload: bytes | None) -> dict:
+    def __call__(self, case: Case, settings: RunSettings, fmu: ExtractedFmu | None) -> dict:
         if case.label in self.fail_labels:
             raise CaseFailed(f"synthetic failure of {case.label}")
         f = PAPER_TEETH.characteristic(settings.input_speed / (2 * np.pi))

@@ -91,20 +91,20 @@ def test_claims_and_timing_are_written(quick):
     assert timing["wall_s"] >= timing["sweep_wall_s"] > 0
 
 
-def test_both_fmpy_drivers_give_the_same_samples():
+def test_both_fmpy_drivers_give_the_same_samples(tmp_path):
     import math
 
     sys.path.insert(0, str(ROOT))
     from study.cases import Case
-    from study.runner import RunSettings, run_fmu
+    from study.runner import ExtractedFmu, FmuPayload, RunSettings, run_fmu
 
-    payload = FMU.read_bytes()
+    fmu = ExtractedFmu(FmuPayload(FMU.read_bytes()), tmp_path)
     case = Case(0.5, 5e-3)
     got = {}
     for driver in ("slave", "simulate_fmu"):
         s = RunSettings(fs=10240.0, discard=0.02, analysed=0.03, input_speed=2 * math.pi * 30,
                         load_torque=274.0, driver=driver)
-        got[driver] = run_fmu(case, s, payload)
+        got[driver] = run_fmu(case, s, fmu)
     for name, x in got["slave"].items():
         y = got["simulate_fmu"][name]
         assert x.shape == y.shape == (round(0.03 * 10240),)
