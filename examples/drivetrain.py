@@ -5,7 +5,8 @@ systems/drivetrain.ssp in libcosim (libcosimpy) and plots its speeds and torques
 
 The SSP is built from fmu/*.fmu on the way (systems/build_ssp.py). Prints the steady state (the
 mean over the last 0.5 s): the motor's speed against its set-point, and the torque balance
-brake torque / motor torque against the overall ratio.
+brake torque / motor torque against the overall ratio. libcosim's own log shows its warnings and
+errors only (`--libcosim-log debug` shows all of it).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from libcosimpy.CosimEnums import CosimVariableType  # noqa: E402
 from libcosimpy.CosimExecution import CosimExecution  # noqa: E402
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level  # noqa: E402
 from libcosimpy.CosimObserver import CosimObserver  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -88,7 +90,11 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=2.5, help="simulated time, s")
     ap.add_argument("--fmu-dir", type=Path, default=ROOT / "fmu")
     ap.add_argument("--out", type=Path, default=ROOT / "out" / "drivetrain.png")
+    ap.add_argument("--libcosim-log", choices=[lv.name.lower() for lv in CosimLogLevel], default="warning",
+                    help="least severe libcosim log message shown (default %(default)s)")
     args = ap.parse_args()
+    # libcosim logs at debug level unless told otherwise: every FMI Library step of every load.
+    log_output_level(CosimLogLevel[args.libcosim_log.upper()])
     if args.duration <= 0.5:
         raise SystemExit(f"--duration must exceed the 0.5 s averaged for the steady state, got {args.duration}")
     with tempfile.TemporaryDirectory() as tmp:
