@@ -11,11 +11,19 @@ QUICK   ?=
 
 all: fmu
 
-venv: .venv/.installed
+venv: .venv/.installed .venv/.study-installed
 .venv/.installed: requirements.txt
 	python3 -m venv .venv
 	.venv/bin/pip install --quiet --upgrade pip
 	.venv/bin/pip install --quiet -r requirements.txt
+	touch $@
+
+# The study package (study/pyproject.toml), installed as a copy, the way a cluster image would
+# install it; reinstalled whenever a module changes. `python -m study` run from the checkout's
+# root imports the checkout's study/ first either way.
+.venv/.study-installed: .venv/.installed study/pyproject.toml $(wildcard study/*.py)
+	rm -rf study/build  # setuptools' copy of the modules: one deleted here would stay in it
+	.venv/bin/pip install --quiet --no-deps --force-reinstall ./study
 	touch $@
 
 # The three FMU libraries (the gearbox at the top level, the companions under fmus/) in one
@@ -56,7 +64,7 @@ bench:
 
 clean:
 	$(CARGO) clean
-	rm -rf out fmu/*.fmu
+	rm -rf out fmu/*.fmu study/build study/*.egg-info
 
 # --- Robustness (docs/robustness.md) ---------------------------------------------------------
 # `make fuzz`: libFuzzer on the FMI entry points for FUZZ_SECONDS. cargo-fuzz needs nightly
