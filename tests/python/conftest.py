@@ -37,6 +37,23 @@ def fmu_path() -> Path:
 
 
 @pytest.fixture(scope="session")
+def quick_study(tmp_path_factory):
+    """`python -m study --quick` on a LocalCluster here, once per session: (process, out folder)."""
+    import subprocess
+    import sys
+
+    out = tmp_path_factory.mktemp("quick")
+    proc = subprocess.run(
+        [sys.executable, "-m", "study", "--quick", "--no-progress", "--fmu", str(FMU), "--out", str(out)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    return proc, out
+
+
+@pytest.fixture(scope="session")
 def md(fmu_path):
     return fmpy.read_model_description(str(fmu_path), validate=False)
 

@@ -1,7 +1,6 @@
 """`python -m study --quick` end to end on the real FMU: files, numbers and kinematics."""
 
 import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -18,16 +17,8 @@ pytestmark = pytest.mark.skipif(
 
 
 @pytest.fixture(scope="module")
-def quick(tmp_path_factory):
-    out = tmp_path_factory.mktemp("quick")
-    proc = subprocess.run(
-        [sys.executable, "-m", "study", "--quick", "--no-progress", "--fmu", str(FMU), "--out", str(out)],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
-    return proc, out
+def quick(quick_study):
+    return quick_study
 
 
 def test_quick_study_exits_cleanly(quick):
@@ -109,3 +100,25 @@ def test_both_fmpy_drivers_give_the_same_samples(tmp_path):
         y = got["simulate_fmu"][name]
         assert x.shape == y.shape == (round(0.03 * 10240),)
         assert np.max(np.abs(x - y)) <= 1e-6 * max(np.max(np.abs(x)), 1e-12), name
+
+
+def test_each_worker_process_unpacks_the_fmu_once_and_reuses_it():
+    import math
+    import os
+
+    sys.path.insert(0, str(ROOT))
+    from study import cases as cs
+    from study.runner import FmuPayload, RunSettings, run_fmu
+    from study.sweep import run_sweep
+
+    s = RunSettings(fs=10240.0, discard=0.01, analysed=0.01, input_speed=2 * math.pi * 30, load_torque=274.0)
+    sweep = run_sweep(cs.quick_sweep(), s, run_fmu, FmuPayload(FMU.read_bytes()), n_workers=2, progress=False)
+    assert not sweep.failures, sweep.failures
+    dirs_of: dict[str, set[str]] = {}
+    for r in sweep.results.values():
+        dirs_of.setdefault(r["worker"], set()).add(r["fmu_dir"])
+    assert len(sweep.results) == 6 and len(dirs_of) == 2
+    assert all(len(d) == 1 for d in dirs_of.values()), dirs_of  # one folder per process, every case
+    folders = set().union(*dirs_of.values())
+    assert len(folders) == 2  # and not shared between processes
+    assert not any(os.path.exists(d) for d in folders)  # removed after the sweep
