@@ -7,6 +7,7 @@ import json
 import math
 import os
 import platform
+import shutil
 import sys
 import time
 from dataclasses import dataclass
@@ -57,6 +58,7 @@ class StudyConfig:
     progress: bool = True
     strict: bool = False
     oversample: int = DEFAULT_OVERSAMPLE
+    fresh: bool = False  # run every case, ignoring the finished runs stored in out/runs
 
 
 def parse_args(argv: list[str] | None) -> StudyConfig:
@@ -79,13 +81,14 @@ def parse_args(argv: list[str] | None) -> StudyConfig:
     p.add_argument("--driver", choices=("slave", "simulate_fmu"), default="slave", help="fmpy driver (default %(default)s, the faster one here)")
     p.add_argument("--oversample", type=int, default=DEFAULT_OVERSAMPLE, help="FMU steps per output sample, decimated through an anti-alias low-pass (default %(default)s; 1: raw point samples, which alias)")
     p.add_argument("--strict", action="store_true", help="exit non-zero if any case fails")
+    p.add_argument("--fresh", action="store_true", help="run every case again (default: a rerun loads the cases finished in OUT/runs with the same FMU, settings and runner)")
     p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     a = p.parse_args(argv)
     cfg = StudyConfig(
         fmu=a.fmu, out=a.out, gearbox=a.gearbox, fs=a.fs, discard=a.discard, analysed=a.analysed,
         input_hz=a.input_hz, load_torque=a.load_torque, quick=a.quick, scheduler=a.scheduler,
         workers=a.workers, driver=a.driver, progress=a.progress, strict=a.strict,
-        oversample=a.oversample,
+        oversample=a.oversample, fresh=a.fresh,
     )
     validate(cfg, p.error)
     return cfg
@@ -146,10 +149,16 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
         oversample=cfg.oversample,
     )
     case_list = cs.quick_sweep() if cfg.quick else cs.full_sweep()
+    runs = out / "runs"
+    if cfg.fresh:
+        shutil.rmtree(runs, ignore_errors=True)
     sweep = run_sweep(
         case_list, settings, runner, payload, scheduler=cfg.scheduler, n_workers=cfg.workers,
-        processes=cfg.processes, progress=cfg.progress,
+        processes=cfg.processes, progress=cfg.progress, store=runs,
     )
+    if sweep.resumed:
+        print(f"{sweep.resumed} of {len(case_list)} cases loaded from {runs} (finished earlier with "
+              "the same FMU, settings and runner; --fresh runs them again)")
     order = cs.in_order(case_list, cs.depth_major()) + [c for c in case_list if not c.flexible]
     t0 = settings.n_discard / cfg.fs + 1 / cfg.fs  # the first kept sample is step n_discard + 1
     data = evaluate(cfg.fs, freqs, sweep.results, sweep.failures, order, t0=t0)
@@ -182,6 +191,7 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
         "cases_total": len(case_list),
         "cases_ok": n_ok,
         "cases_failed": len(sweep.failures),
+        "cases_resumed": sweep.resumed,
         "n_workers": sweep.n_workers,
         "cores": cores,
         "cases_per_s": n_ok / sweep.sweep_wall_s if sweep.sweep_wall_s else 0.0,

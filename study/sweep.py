@@ -3,7 +3,8 @@
 Default: a LocalCluster on this machine, worker processes with one thread each, as many workers
 as cores (each FMU run is single-threaded, so more threads per worker would only contend).
 `scheduler` connects to an existing cluster instead. A failed case is recorded with its
-parameters and the error; the other cases go on.
+parameters and the error; the other cases go on. With a `store` (study/store.py) every result is
+written as it arrives, and the cases already stored are loaded instead of run.
 
 The scheduler and workers need only the third-party packages of requirements.txt, not this
 package and not the submitter's files (docs/study.md, "On a cluster"):
@@ -30,6 +31,7 @@ from distributed.diagnostics.plugin import WorkerPlugin
 
 from study.cases import Case
 from study.runner import ExtractedFmu, FmuPayload, Runner, RunSettings, timed_run
+from study.store import RunStore
 
 
 @dataclass
@@ -41,6 +43,7 @@ class SweepResult:
     n_workers: int = 0
     n_threads: int = 0
     scheduler: str = ""
+    resumed: int = 0  # cases loaded from the store instead of run
 
 
 def _failure(case: Case, exc: BaseException) -> dict:
@@ -120,10 +123,22 @@ def run_sweep(
     n_workers: int | None = None,
     processes: bool = True,
     progress: bool = True,
+    store: Path | None = None,
 ) -> SweepResult:
     from distributed import Client, LocalCluster, as_completed
 
     out = SweepResult()
+    runs = RunStore(store, settings, runner, payload) if store is not None else None
+    todo = []
+    for case in cases:
+        stored = runs.load(case) if runs is not None else None
+        if stored is not None:
+            out.results[case] = stored
+        else:
+            todo.append(case)
+    out.resumed = len(out.results)
+    if not todo:
+        return out
     t0 = time.perf_counter()
     cluster = None
     if scheduler:
@@ -131,7 +146,7 @@ def run_sweep(
     else:
         n = n_workers or os.cpu_count() or 1
         cluster = LocalCluster(
-            n_workers=n,
+            n_workers=min(n, len(todo)),
             threads_per_worker=1,
             processes=processes,
             dashboard_address=None,
@@ -157,21 +172,27 @@ def run_sweep(
                 key=f"case-{case.case_id}",
                 pure=False,
             ): case
-            for case in cases
+            for case in todo
         }
         bar = None
         if progress:
             from tqdm import tqdm
 
-            bar = tqdm(total=len(futures), desc="crack study", unit="case")
+            bar = tqdm(total=len(cases), initial=out.resumed, desc="crack study", unit="case")
         for fut in as_completed(futures):
             case = futures[fut]
             try:
-                out.results[case] = fut.result()
+                result = fut.result()
             except Exception as exc:  # noqa: BLE001 - every failure is reported, none is fatal
                 out.failures.append(_failure(case, exc))
+                if runs is not None:
+                    runs.save_failure(case, out.failures[-1])
                 if bar is not None:
                     bar.write(f"FAILED {case.label} ({case.case_id}): {exc}")
+            else:
+                out.results[case] = result
+                if runs is not None:
+                    runs.save(case, result)
             if bar is not None:
                 bar.set_postfix_str(case.label)
                 bar.update()

@@ -8,6 +8,7 @@ stage-2 mesh harmonics 100x smaller, and a small deterministic noise floor.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,6 +37,8 @@ def crack_severity(case: Case) -> float:
 class SyntheticRunner:
     fail_labels: tuple[str, ...] = ()  # cases that raise, to test failure handling
     crack_gain: float = 1.0  # 0: the crack leaves no trace (the claims must then fail)
+    delay_s: float = 0.0  # seconds each run takes at least (to interrupt a sweep part-way)
+    log: str | None = None  # file to which each finished run appends its case_id
 
     def __call__(self, case: Case, settings: RunSettings, fmu: ExtractedFmu | None) -> dict:
         if case.label in self.fail_labels:
@@ -68,4 +71,9 @@ class SyntheticRunner:
         }
         for name in SHAFT_OUTPUTS:
             out[name] = np.full(n, speeds[name])
+        if self.delay_s:
+            time.sleep(self.delay_s)
+        if self.log is not None:
+            with open(self.log, "a") as f:
+                f.write(case.case_id + "\n")
         return out

@@ -8,6 +8,7 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -103,6 +104,11 @@ def test_a_failed_case_is_reported_and_the_others_kept(tmp_path):
     assert list(failed["label"]) == ["20%/5mm"]
     assert "synthetic failure" in failed["error"].iloc[0]
     assert (df["status"] == "ok").sum() == 5
+    # Recorded as it came, beside the finished runs; not stored as a result (a rerun retries it).
+    record = json.loads((out / "runs" / "flex-d20-w5mm.failed.json").read_text())
+    assert "synthetic failure" in record["error"] and record["parameters"]["crack_depth"] == 0.2
+    assert not (out / "runs" / "flex-d20-w5mm.npz").exists()
+    assert len(list((out / "runs").glob("*.npz"))) == 5
     html = (out / "report.html").read_text()
     assert "Failed cases" in html and "crack_depth" in html
     # The claims that need the Fig. 4 case say so instead of guessing.
@@ -152,3 +158,51 @@ def test_unreadable_gearbox_file_is_a_clear_error(tmp_path, capsys):
     cfg = StudyConfig(fmu=fmu, gearbox=bad, out=tmp_path, quick=True, progress=False)
     assert run_study(cfg, runner=SyntheticRunner()) == 2
     assert "stage[0].planet_teeth" in capsys.readouterr().err
+
+
+def test_a_killed_sweep_resumes_without_running_the_finished_cases_again(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import time
+
+    from study import cases as cs
+    from study.runner import RunSettings
+    from study.sweep import run_sweep
+
+    log, store = tmp_path / "ran.log", tmp_path / "runs"
+    settings = RunSettings(fs=10240.0, discard=0.01, analysed=0.05, input_speed=2 * 3.141592653589793 * 30)
+    runner = SyntheticRunner(delay_s=0.1, log=str(log))
+    args = dict(n_workers=1, processes=False, progress=False)
+    root = str(Path(__file__).resolve().parents[2])
+    script = (
+        f"import sys; sys.path.insert(0, {root!r})\n"
+        "from study import cases as cs\nfrom study.runner import RunSettings\n"
+        "from study.sweep import run_sweep\nfrom study.synthetic import SyntheticRunner\n"
+        f"run_sweep(cs.full_sweep(), {settings!r}, {runner!r}, None, store={str(store)!r}, **{args!r})\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", script], start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        while len(list(store.glob("*.npz"))) < 3:
+            assert proc.poll() is None, "the sweep ended before it could be killed"
+            assert time.monotonic() < deadline
+            time.sleep(0.02)
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    finished = {p.name[: -len(".npz")] for p in store.glob("*.npz")}
+    every = {c.case_id for c in cs.full_sweep()}
+    assert 3 <= len(finished) < len(every)
+    ran_before = log.read_text().split()
+
+    again = run_sweep(cs.full_sweep(), settings, runner, None, store=store, **args)
+    ran_again = log.read_text().split()[len(ran_before):]
+    assert not finished & set(ran_again)  # nothing finished ran again
+    assert set(ran_again) == every - finished  # everything else did
+    assert again.resumed == len(finished) and not again.failures
+    assert {c.case_id for c in again.results} == every
+    # The loaded signals are the ones a run gives.
+    case = next(c for c in cs.full_sweep() if c.case_id in finished)
+    for name, x in runner(case, settings, None).items():
+        assert np.array_equal(again.results[case]["signals"][name], x), name
