@@ -2,11 +2,13 @@
 killed, or loses its client, keeps what finished, and a rerun loads those cases instead of
 running them again (`--fresh` runs everything).
 
-`<case_id>.npz` holds a case's signals, run time and worker, and the fingerprint of what made
-them: the case's FMU parameters, the run settings, the FMU's and gearbox file's digest, and the
-runner (its name or repr and the source of its module). A file whose fingerprint differs (a
-rebuilt FMU, other settings, a changed runner) is not used; the case runs again and replaces
-it. A failed case leaves `<case_id>.failed.json` (error and traceback) and runs again next time.
+Each configuration (run settings, the FMU's and gearbox file's digest, the runner: its name or
+repr and the source of its module) has a folder of its own, named by its digest, so the quick and
+the full sweep, or two FMUs, keep their runs side by side. In it `<case_id>.npz` holds a case's
+signals, run time and worker, and the fingerprint of what made them (the configuration and the
+case's FMU parameters); a file whose fingerprint differs is not used, the case runs again and
+replaces it. A failed case leaves `<case_id>.failed.json` (error and traceback) and runs again
+next time.
 """
 
 from __future__ import annotations
@@ -38,16 +40,17 @@ def runner_identity(runner: Runner) -> str:
 
 
 class RunStore:
-    """One folder of finished runs for one sweep configuration (settings, runner, payload)."""
+    """The folder of finished runs of one sweep configuration (settings, runner, payload)."""
 
-    def __init__(self, folder: Path, settings: RunSettings, runner: Runner, payload: FmuPayload | None):
-        self.folder = Path(folder)
-        self.folder.mkdir(parents=True, exist_ok=True)
+    def __init__(self, root: Path, settings: RunSettings, runner: Runner, payload: FmuPayload | None):
         self._common = {
             "settings": dataclasses.asdict(settings),
             "runner": runner_identity(runner),
             "payload": payload.digest if payload is not None else None,
         }
+        config = hashlib.sha256(json.dumps(self._common, sort_keys=True, default=str).encode())
+        self.folder = Path(root) / config.hexdigest()[:16]
+        self.folder.mkdir(parents=True, exist_ok=True)
 
     def fingerprint(self, case: Case) -> str:
         doc = dict(self._common, case=case.start_values())

@@ -105,10 +105,11 @@ def test_a_failed_case_is_reported_and_the_others_kept(tmp_path):
     assert "synthetic failure" in failed["error"].iloc[0]
     assert (df["status"] == "ok").sum() == 5
     # Recorded as it came, beside the finished runs; not stored as a result (a rerun retries it).
-    record = json.loads((out / "runs" / "flex-d20-w5mm.failed.json").read_text())
+    (record,) = (out / "runs").glob("*/flex-d20-w5mm.failed.json")
+    record = json.loads(record.read_text())
     assert "synthetic failure" in record["error"] and record["parameters"]["crack_depth"] == 0.2
-    assert not (out / "runs" / "flex-d20-w5mm.npz").exists()
-    assert len(list((out / "runs").glob("*.npz"))) == 5
+    assert not list((out / "runs").glob("*/flex-d20-w5mm.npz"))
+    assert len(list((out / "runs").glob("*/*.npz"))) == 5
     html = (out / "report.html").read_text()
     assert "Failed cases" in html and "crack_depth" in html
     # The claims that need the Fig. 4 case say so instead of guessing.
@@ -184,14 +185,14 @@ def test_a_killed_sweep_resumes_without_running_the_finished_cases_again(tmp_pat
     proc = subprocess.Popen([sys.executable, "-c", script], start_new_session=True)
     try:
         deadline = time.monotonic() + 120
-        while len(list(store.glob("*.npz"))) < 3:
+        while len(list(store.glob("*/*.npz"))) < 3:
             assert proc.poll() is None, "the sweep ended before it could be killed"
             assert time.monotonic() < deadline
             time.sleep(0.02)
     finally:
         os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
-    finished = {p.name[: -len(".npz")] for p in store.glob("*.npz")}
+    finished = {p.name[: -len(".npz")] for p in store.glob("*/*.npz")}
     every = {c.case_id for c in cs.full_sweep()}
     assert 3 <= len(finished) < len(every)
     ran_before = log.read_text().split()
