@@ -35,6 +35,8 @@ fn bench(c: &mut Criterion) {
         input_speed: 2.0 * std::f64::consts::PI * 30.0,
         input_torque: 0.0,
         load_torque: 100.0,
+        input_torque_slope: 0.0,
+        load_torque_slope: 0.0,
     };
     for (name, fidelity) in [("flexible", Fidelity::Flexible), ("rigid", Fidelity::Rigid)] {
         let options = ModelOptions {

@@ -39,9 +39,10 @@ CONNECTIONS = [
     ("fan", "torque", "gearbox", "load_torque"),
 ]
 SLOPE = ("fan", "torque_slope", "gearbox", "load_torque_slope")
-#: The gearbox starts from rest, as the motor does (drive_mode 2 takes its starting speed from
-#: `input_speed`).
-GEARBOX_START = {"drive_mode": 2, "input_speed": 0.0, "load_torque": 0.0}
+#: Driven by torque, from rest (initial_input_speed defaults to 0, as the motor's ramp starts),
+#: with the fan's torque taken as it comes (load_convention 2: the fan computes it from the
+#: speed it receives, so it already carries its sign).
+GEARBOX_START = {"drive_mode": 2, "load_convention": 2, "load_torque": 0.0}
 SIGNALS = [("gearbox", "input_shaft_speed"), ("gearbox", "output_shaft_speed"),
            ("motor", "shaft_torque"), ("fan", "torque"), ("gearbox", "output_shaft_torque")]
 
@@ -136,9 +137,9 @@ def run_libcosim(fmus: dict[str, Path], step: float, duration: float, slope: boo
     manipulator = CosimManipulator.create_override()
     ex.add_manipulator(manipulator=manipulator)
     gb = index["gearbox"]
-    ex.integer_initial_value(gb, refs["gearbox"]["drive_mode"], GEARBOX_START["drive_mode"])
-    ex.real_initial_value(gb, refs["gearbox"]["input_speed"], GEARBOX_START["input_speed"])
-    ex.real_initial_value(gb, refs["gearbox"]["load_torque"], GEARBOX_START["load_torque"])
+    for k, v in GEARBOX_START.items():
+        setter = ex.integer_initial_value if isinstance(v, int) else ex.real_initial_value
+        setter(gb, refs["gearbox"][k], v)
     for a, va, b, vb in CONNECTIONS + ([SLOPE] if slope else []):
         ex.connect_real_variables(index[a], refs[a][va], index[b], refs[b][vb])
     observer = CosimObserver.create_time_series(buffer_size=n + 16)

@@ -4,7 +4,8 @@
   build.rs reads this file, generates the Rust variable table from it, and inserts the
   attributes guid (derived from this file's content) and generationDateAndTime (from
   SOURCE_DATE_EPOCH) into the root element; the packager writes the result into the FMU.
-  Value references: 1-9 parameters, 10-19 inputs, 20-29 outputs.
+  Value references: 1-9 parameters, 10-19 inputs, 20-29 outputs (new variables are appended
+  at the end of ModelVariables, so the indices of the existing ones stay).
 -->
 <fmiModelDescription
   fmiVersion="2.0"
@@ -54,6 +55,9 @@
     <Unit name="N/m">
       <BaseUnit kg="1" s="-2"/>
     </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, parameter changes, state save and restore"/>
@@ -97,18 +101,18 @@
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="input_speed" valueReference="10" causality="input" variability="continuous"
-      description="Speed the drive end of the input shaft follows (drive_mode 1); default 30 Hz, the paper's input speed">
+      description="Speed the drive end of the input shaft follows (drive_mode 1); default 30 Hz, the paper's input speed. Unused in drive_mode 2 (the start speed there is initial_input_speed)">
       <Real unit="rad/s" displayUnit="rpm" min="-1000" max="1000" start="188.49555921538757"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="input_torque" valueReference="11" causality="input" variability="continuous"
-      description="Torque on the input rotor (drive_mode 2)">
+      description="Torque on the drive rotor (drive_mode 2; ignored in drive_mode 1, with a warning): the drive's coupling torque, positive along positive rotation">
       <Real unit="N.m" min="-10000" max="10000" start="0"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="load_torque" valueReference="12" causality="input" variability="continuous"
-      description="Brake torque on the output shaft, opposing its rotation (the rig's magnetic brake). Start: assumed, as in docs/study.md: 10 N.m on the stage-1 sun times the overall ratio 30 Hz / 1.09375 Hz">
-      <Real unit="N.m" min="0" max="10000" start="274.2857142857143"/>
+      description="The load's torque on the load rotor, positive against positive rotation; load_convention 1 (brake): applied against the rotation whatever its direction, -T tanh(w / 0.1 rad/s); 2 (signed): applied as -T, so a negative value drives the shaft (an overrunning load). Start: assumed, as in docs/study.md: 10 N.m on the stage-1 sun times the overall ratio 30 Hz / 1.09375 Hz">
+      <Real unit="N.m" min="-10000" max="10000" start="274.2857142857143"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="carrier1_angular_acceleration" valueReference="20" causality="output" variability="continuous" initial="calculated"
@@ -122,12 +126,12 @@
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="input_shaft_speed" valueReference="22" causality="output" variability="continuous" initial="calculated"
-      description="Speed of the stage-1 sun end of the input shaft">
+      description="Speed of the drive rotor at the drive end of the input shaft (in drive_mode 2 the speed to feed back to the driving motor's coupling)">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="output_shaft_speed" valueReference="23" causality="output" variability="continuous" initial="calculated"
-      description="Speed of the load end of the output shaft">
+      description="Speed of the load rotor at the load end of the output shaft (the speed to feed to the load model)">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
     <!-- index 14 -->
@@ -160,6 +164,26 @@
       description="Mean angular acceleration of the stage-2 carrier over the last step (speed change / step)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="load_convention" valueReference="7" causality="parameter" variability="fixed" initial="exact"
+      description="How load_torque acts: 1, a brake (against the rotation whatever its direction, smoothed over 0.1 rad/s; the rig's magnetic brake, the default); 2, signed (a load model that computes its torque from output_shaft_speed: fans, generators, overrunning loads)">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="initial_input_speed" valueReference="8" causality="parameter" variability="fixed" initial="exact"
+      description="Speed of the drive rotor at the start in drive_mode 2, the whole train turning at its kinematic speeds (0: from rest, as a motor starting the rig); drive_mode 1 starts at input_speed">
+      <Real unit="rad/s" displayUnit="rpm" min="-1000" max="1000" start="0"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="input_torque_slope" valueReference="13" causality="input" variability="continuous"
+      description="d(input_torque)/d(input_shaft_speed) of the driving model, N.m.s/rad (0: the torque is held over the step). Within a step the drive torque is input_torque + slope (w - w0), w0 the speed at the step's start: the drive is integrated implicitly, which keeps the coupling stable with stiff drives (docs/coupling.md)">
+      <Real unit="N.m.s/rad" min="-1000000" max="0" start="0"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="load_torque_slope" valueReference="14" causality="input" variability="continuous"
+      description="d(load_torque)/d(output_shaft_speed) of the load model, N.m.s/rad (0: the torque is held over the step; a fan T = k w^2 gives 2 k w). Within a step the load torque is load_torque + slope (w - w0), w0 the speed at the step's start: the load is integrated implicitly, which keeps the coupling stable with stiff loads at any communication step (docs/coupling.md)">
+      <Real unit="N.m.s/rad" min="0" max="1000000" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <!-- Outputs come from the state at the end of each step: no direct feedthrough. -->
@@ -178,16 +202,16 @@
     <!-- At initialization the outputs follow from the initial state, which the inputs and the
          crack set (rigid rotation at input_speed, static mesh stiffness at the crack). -->
     <InitialUnknowns>
-      <Unknown index="10" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,11 +1,14 @@
 //! The gearbox as an FMU model: `gearbox_model::dynamics::Model` behind the `FmuModel` trait.
 
+use crate::coupling_watch::CouplingWatch;
 use crate::model_description::{vr, VARIABLES};
 use fmi2::uri;
 use fmi2::variables::Values;
-use fmi2::{FmuModel, ResourceDir};
+use fmi2::{FmuModel, Notice, ResourceDir};
 use gearbox_model::description::{CrackLevel, GearboxDescription};
-use gearbox_model::dynamics::{Drive, Fidelity, Inputs, Model, ModelOptions, Outputs, State};
+use gearbox_model::dynamics::{
+    Drive, Fidelity, Inputs, LoadConvention, Model, ModelOptions, Outputs, State,
+};
 use serde::{Deserialize, Serialize};
 
 /// The gearbox model with its state, inputs and outputs of the current step.
@@ -13,6 +16,21 @@ pub struct GearboxFmu {
     model: Model,
     state: State,
     outputs: Outputs,
+    /// How the master couples the gearbox: what it has been told once, and the watches on the
+    /// exchanged torques (not part of the FMU state: they only decide about warnings).
+    usage: Usage,
+    notices: Vec<Notice>,
+}
+
+/// The warnings about the master's wiring, each raised once per instance.
+#[derive(Debug, Clone, Default)]
+struct Usage {
+    /// `input_speed` at initialization (drive_mode 2: a later change has no effect).
+    initial_input_speed_input: f64,
+    warned_torque_in_speed_mode: bool,
+    warned_speed_in_torque_mode: bool,
+    load: CouplingWatch,
+    drive: CouplingWatch,
 }
 
 /// What evolves in time (the outputs too, so a restored instance reports them at once).
@@ -56,7 +74,19 @@ fn inputs(values: &Values) -> Inputs {
         input_speed: values.real(VARIABLES, vr::INPUT_SPEED),
         input_torque: values.real(VARIABLES, vr::INPUT_TORQUE),
         load_torque: values.real(VARIABLES, vr::LOAD_TORQUE),
+        input_torque_slope: values.real(VARIABLES, vr::INPUT_TORQUE_SLOPE),
+        load_torque_slope: values.real(VARIABLES, vr::LOAD_TORQUE_SLOPE),
     }
+}
+
+/// The inputs the initial state is built from: in drive_mode 2 the train starts at
+/// `initial_input_speed` (from rest by default), whatever `input_speed` holds.
+fn starting_inputs(values: &Values, drive: Drive) -> Inputs {
+    let mut i = inputs(values);
+    if drive == Drive::Torque {
+        i.input_speed = values.real(VARIABLES, vr::INITIAL_INPUT_SPEED);
+    }
+    i
 }
 
 fn write_outputs(out: &Outputs, values: &mut Values) {
@@ -123,14 +153,26 @@ impl FmuModel for GearboxFmu {
         } else {
             Fidelity::Rigid
         };
-        let model = Model::new(&desc, ModelOptions { fidelity, drive }, crack(values))
+        let load = match values.integer(VARIABLES, vr::LOAD_CONVENTION) {
+            1 => LoadConvention::Brake,
+            2 => LoadConvention::Signed,
+            other => return Err(format!("load_convention must be 1 or 2, got {other}")),
+        };
+        let options = ModelOptions {
+            fidelity,
+            drive,
+            load,
+        };
+        let model = Model::new(&desc, options, crack(values))
             .map_err(|e| format!("cannot build the gearbox model: {e}"))?;
-        let state = model.initial_state(&inputs(values));
+        let state = model.initial_state(&starting_inputs(values, drive));
         let outputs = model.new_outputs();
         Ok(GearboxFmu {
             model,
             state,
             outputs,
+            usage: Usage::default(),
+            notices: Vec::new(),
         })
     }
 
@@ -145,8 +187,12 @@ impl FmuModel for GearboxFmu {
     }
 
     fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), String> {
-        let inputs = inputs(values);
+        let inputs = starting_inputs(values, self.model.options().drive);
         self.state = self.model.initial_state(&inputs);
+        self.usage = Usage {
+            initial_input_speed_input: values.real(VARIABLES, vr::INPUT_SPEED),
+            ..Usage::default()
+        };
         self.state.time = start_time;
         // The model reports outputs only from a step; the initial outputs are those one internal
         // step (below 1 us) after the start, computed on copies so the real run starts at t0.
@@ -162,12 +208,18 @@ impl FmuModel for GearboxFmu {
 
     fn do_step(&mut self, values: &mut Values, time: f64, h: f64) -> Result<(), String> {
         let inputs = inputs(values);
+        self.check_slopes(&inputs)?;
+        self.watch_usage(&inputs, time, h);
         self.state.time = time;
         self.model
             .advance(&mut self.state, &inputs, h, &mut self.outputs)
             .map_err(|e| e.to_string())?;
         write_outputs(&self.outputs, values);
         Ok(())
+    }
+
+    fn take_notices(&mut self) -> Vec<Notice> {
+        std::mem::take(&mut self.notices)
     }
 
     fn state(&self) -> GearboxState {
@@ -213,5 +265,111 @@ impl FmuModel for GearboxFmu {
             return Err("its outputs do not fit this gearbox".into());
         }
         Ok(())
+    }
+}
+
+impl GearboxFmu {
+    /// The largest torque slope a port takes: J / h_internal, so that the slope's damping
+    /// c / J stays within the explicit substep's stability (c h_internal / J < 2, here with a
+    /// margin of 2). For the default gearbox: load 0.00585 kg.m^2 and drive 0.005 kg.m^2 over
+    /// the internal step of about 6.4 us, some 900 and 780 N.m.s/rad.
+    fn slope_limits(&self) -> (f64, f64) {
+        let shafts = &self.model.description().shafts;
+        let h = self.model.internal_step();
+        (shafts.drive_inertia / h, shafts.load_inertia / h)
+    }
+
+    fn check_slopes(&self, inputs: &Inputs) -> Result<(), String> {
+        let (drive_max, load_max) = self.slope_limits();
+        if inputs.load_torque_slope > load_max {
+            return Err(format!(
+                "load_torque_slope = {:e} N.m.s/rad is above {load_max:e}, the most the internal step takes with load_inertia {:e} kg.m^2 (load_inertia / internal step); a load this stiff needs a heavier load rotor in the gearbox file",
+                inputs.load_torque_slope,
+                self.model.description().shafts.load_inertia
+            ));
+        }
+        if -inputs.input_torque_slope > drive_max {
+            return Err(format!(
+                "input_torque_slope = {:e} N.m.s/rad is below -{drive_max:e}, the most the internal step takes with drive_inertia {:e} kg.m^2 (drive_inertia / internal step)",
+                inputs.input_torque_slope,
+                self.model.description().shafts.drive_inertia
+            ));
+        }
+        Ok(())
+    }
+
+    /// Warnings about the wiring: a torque given in speed mode, a speed given in torque mode,
+    /// and an exchanged torque that oscillates near the step rate with a growing amplitude.
+    fn watch_usage(&mut self, inputs: &Inputs, time: f64, h: f64) {
+        let drive = self.model.options().drive;
+        let u = &mut self.usage;
+        if drive == Drive::Speed && inputs.input_torque != 0.0 && !u.warned_torque_in_speed_mode {
+            u.warned_torque_in_speed_mode = true;
+            self.notices.push(Notice::Warning(format!(
+                "input_torque = {:e} N.m at t = {time} s is ignored: drive_mode is 1, so the input shaft follows input_speed; set drive_mode = 2 to drive the gearbox by torque (docs/coupling.md)",
+                inputs.input_torque
+            )));
+        }
+        if drive == Drive::Torque
+            && inputs.input_speed != u.initial_input_speed_input
+            && !u.warned_speed_in_torque_mode
+        {
+            u.warned_speed_in_torque_mode = true;
+            self.notices.push(Notice::Warning(format!(
+                "input_speed = {:e} rad/s at t = {time} s is ignored: drive_mode is 2, so the drive rotor follows input_torque (and starts at initial_input_speed); feed input_torque instead (docs/coupling.md)",
+                inputs.input_speed
+            )));
+        }
+        let shafts = &self.model.description().shafts;
+        let ports = [
+            (
+                &mut u.load,
+                inputs.load_torque,
+                self.outputs.output_shaft_speed,
+                "load_torque",
+                "load_torque_slope",
+                inputs.load_torque_slope,
+                "load_inertia",
+                shafts.load_inertia,
+            ),
+            (
+                &mut u.drive,
+                inputs.input_torque,
+                self.outputs.input_shaft_speed,
+                "input_torque",
+                "input_torque_slope",
+                -inputs.input_torque_slope,
+                "drive_inertia",
+                shafts.drive_inertia,
+            ),
+        ];
+        for (watch, torque, speed, name, slope_name, slope_given, j_name, j) in ports {
+            if name == "input_torque" && drive == Drive::Speed {
+                continue;
+            }
+            let Some(f) = watch.observe(torque, speed, j / h) else {
+                continue;
+            };
+            let (master, limit) = if f.delayed {
+                ("the one-step delay of a Jacobi master", j / h)
+            } else {
+                ("the gearbox stepping before this port's model", 2.0 * j / h)
+            };
+            let estimate = format!(
+                "; the exchanged torques follow the speeds with {master} and a torque slope of about {:.3e} N.m.s/rad, above {:.3e} N.m.s/rad, the most explicit coupling takes at this step with {j_name} {j:e} kg.m^2 (stable steps: below {:.3e} s; this step: {h:e} s)",
+                f.slope.abs(),
+                limit,
+                h * limit / f.slope.abs()
+            );
+            let fix = if slope_given != 0.0 {
+                format!("{slope_name} is connected ({slope_given:e} N.m.s/rad): check that it is the model's dT/dw at the exchanged speed, or use a smaller communication step")
+            } else {
+                format!("connect the model's dT/dw to {slope_name}, use a smaller communication step, or a Gauss-Seidel master")
+            };
+            self.notices.push(Notice::Warning(format!(
+                "{name} oscillates near the communication rate (its step-to-step change went from {:.3e} to {:.3e} N.m over {} steps up to t = {time} s, about a mean of {:.3e} N.m): the signature of an unstable explicit coupling with a stiff model at this port{estimate}. To fix it, {fix} (docs/coupling.md, \"Stiff loads and drives\")",
+                f.earlier_amplitude, f.amplitude, f.steps, f.mean_torque
+            )));
+        }
     }
 }

@@ -4,6 +4,7 @@
 
 #![deny(unsafe_code)]
 
+mod coupling_watch;
 mod fmu;
 
 pub use fmu::{GearboxFmu, GearboxState};

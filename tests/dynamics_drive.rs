@@ -57,6 +57,8 @@ fn extra_torque_accelerates_the_drivetrain_as_newton_says() {
             input_speed: 1.0,
             input_torque: 0.0,
             load_torque: 0.0,
+            input_torque_slope: 0.0,
+            load_torque_slope: 0.0,
         })
         .v;
     let lin = m.linearised(0.0);

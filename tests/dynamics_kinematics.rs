@@ -24,6 +24,8 @@ fn run(desc: &GearboxDescription, settle: f64, span: f64, load: f64) -> Means {
         input_speed: 2.0 * PI * INPUT_HZ,
         input_torque: 0.0,
         load_torque: load,
+        input_torque_slope: 0.0,
+        load_torque_slope: 0.0,
     };
     let mut state = model.initial_state(&inputs);
     let mut out = model.new_outputs();

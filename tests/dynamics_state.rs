@@ -28,6 +28,8 @@ fn energy_drift(m: &mut Model, mut s: State, duration: f64) -> (f64, f64) {
         input_speed: 0.0,
         input_torque: 0.0,
         load_torque: 0.0,
+        input_torque_slope: 0.0,
+        load_torque_slope: 0.0,
     };
     let e = m.energy(&s);
     let e0 = e.kinetic + e.elastic;
@@ -56,6 +58,8 @@ fn free_vibration_conserves_energy() {
             input_speed: 0.0,
             input_torque: 0.0,
             load_torque: LOAD,
+            input_torque_slope: 0.0,
+            load_torque_slope: 0.0,
         };
         // The static deflection under load is that of the turning gearbox (the brake torque
         // needs motion); then everything is stopped and released.

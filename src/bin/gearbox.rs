@@ -178,6 +178,7 @@ fn simulate(a: &SimulateArgs) -> Result<(), String> {
             DriveArg::Speed => Drive::Speed,
             DriveArg::Torque => Drive::Torque,
         },
+        ..ModelOptions::default()
     };
     let mut model = Model::new(&desc, options, crack).map_err(|e| e.to_string())?;
     let load_torque = finite("load-torque", a.load_torque)?;
@@ -189,6 +190,8 @@ fn simulate(a: &SimulateArgs) -> Result<(), String> {
         input_speed: rpm_to_rad_s(finite("input-speed", a.input_speed)?),
         input_torque,
         load_torque,
+        input_torque_slope: 0.0,
+        load_torque_slope: 0.0,
     };
     let samples = (duration * rate).round() as u64;
     if samples == 0 {
@@ -303,6 +306,7 @@ fn modes(a: &ModesArgs) -> Result<(), String> {
             Fidelity::Flexible
         },
         drive: Drive::Speed,
+        ..ModelOptions::default()
     };
     let model = Model::new(&desc, options, CrackLevel::HEALTHY).map_err(|e| e.to_string())?;
     let speed = rpm_to_rad_s(finite("speed", a.speed)?);

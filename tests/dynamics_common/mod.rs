@@ -19,6 +19,8 @@ pub fn inputs() -> Inputs {
         input_speed: 2.0 * PI * INPUT_HZ,
         input_torque: 0.0,
         load_torque: LOAD,
+        input_torque_slope: 0.0,
+        load_torque_slope: 0.0,
     }
 }
 

@@ -5,16 +5,10 @@
 use super::assembly::Assembly;
 use super::hot::HotMeshes;
 use super::springs::byte;
+use super::ports::{Exchange, LoadConvention};
 use super::{Drive, Inputs};
 use crate::stiffness::StageTables;
 use nalgebra::DMatrix;
-
-/// Angular speed, rad/s, below which the brake torque fades out: the brake torque is
-/// -T tanh(omega / BRAKE_SMOOTHING_SPEED), a smooth sign that keeps standstill and reversal
-/// well posed. 0.1 rad/s is 1.5 % of the output speed at 30 Hz input, and keeps the brake's
-/// equivalent damping T / omega_0 far below the stability limit of the internal step
-/// (assumed; see docs/dynamics.md).
-pub const BRAKE_SMOOTHING_SPEED: f64 = 0.1;
 
 /// Capacity of the stepping buffers (coordinates and springs). Buffers of this fixed power-of-two
 /// length indexed with `i & MASK` need no bounds checks in the hot loop (about a quarter of its
@@ -243,6 +237,7 @@ pub struct Core {
     /// Inverse mass matrix; the prescribed drive's row is empty (it does not accelerate).
     pub minv: SparseRows,
     pub drive: Drive,
+    pub load: LoadConvention,
     /// Use each mesh's cycle-mean stiffness instead of the tables (energy checks, modes).
     pub mean_mesh: bool,
     /// The mesh curves in the stepping loop's layout (rebuild after changing a curve).
@@ -250,7 +245,12 @@ pub struct Core {
 }
 
 impl Core {
-    pub fn new(asm: Assembly, tables: Vec<StageTables>, drive: Drive) -> Result<Self, String> {
+    pub fn new(
+        asm: Assembly,
+        tables: Vec<StageTables>,
+        drive: Drive,
+        load: LoadConvention,
+    ) -> Result<Self, String> {
         let free = asm.free();
         let mf = asm.mass.select_rows(&free).select_columns(&free);
         let inv = mf
@@ -270,6 +270,7 @@ impl Core {
             asm,
             tables,
             drive,
+            load,
             mean_mesh: false,
         })
     }
@@ -319,7 +320,7 @@ impl Core {
     /// mesh stiffnesses averaged over the substep of `window` seconds the evaluation stands for
     /// (0: read at the point; `HotMeshes::update`).
     #[inline]
-    pub fn forces(&self, inputs: &Inputs, window: f64, s: &mut Scratch) {
+    pub fn forces(&self, inputs: &Inputs, exchange: &Exchange, window: f64, s: &mut Scratch) {
         let Scratch {
             q,
             v,
@@ -351,15 +352,25 @@ impl Core {
         }
         let l = &self.asm.layout;
         if self.drive == Drive::Torque {
-            f[at(l.drive)] += inputs.input_torque;
+            let w = v[at(l.drive)];
+            f[at(l.drive)] += inputs.drive_torque_at(w, exchange);
         }
-        f[at(l.load)] -= inputs.load_torque * (v[at(l.load)] / BRAKE_SMOOTHING_SPEED).tanh();
+        let w = v[at(l.load)];
+        f[at(l.load)] += self
+            .load
+            .on_load_rotor(inputs.load_torque_at(w, exchange), w);
     }
 
     /// Accelerations at (s.q, s.v) into `s.a` (`window` as in `forces`).
     #[inline]
-    pub fn accelerations(&self, inputs: &Inputs, window: f64, s: &mut Scratch) {
-        self.forces(inputs, window, s);
+    pub fn accelerations(
+        &self,
+        inputs: &Inputs,
+        exchange: &Exchange,
+        window: f64,
+        s: &mut Scratch,
+    ) {
+        self.forces(inputs, exchange, window, s);
         self.minv.mul(&s.force, &mut s.a);
     }
 
@@ -368,7 +379,8 @@ impl Core {
     pub fn accelerations_of(&self, inputs: &Inputs, q: &[f64], v: &[f64], a: &mut [f64]) {
         let mut s = self.new_scratch();
         s.load(q, v, a);
-        self.accelerations(inputs, 0.0, &mut s);
+        let exchange = Exchange::of(&self.asm.layout, v);
+        self.accelerations(inputs, &exchange, 0.0, &mut s);
         a.copy_from_slice(&s.a[..a.len()]);
     }
 }

@@ -43,7 +43,7 @@ impl Model {
             .collect();
         let kk = lin.stiffness.select_rows(&pos).select_columns(&pos);
         let mut f = vec![0.0; n];
-        f[l.load] -= inputs.load_torque * (v[l.load] / super::BRAKE_SMOOTHING_SPEED).tanh();
+        f[l.load] += core.load.on_load_rotor(inputs.load_torque, v[l.load]);
         for (fr, &w) in asm.frames.iter().zip(&speeds) {
             for b in &fr.bodies {
                 f[b.x] += b.mass * w * w * b.radius;

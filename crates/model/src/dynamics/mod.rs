@@ -16,10 +16,11 @@ mod initial;
 mod layout;
 pub mod linear;
 mod meshes;
+mod ports;
 mod springs;
 mod stepping;
 
-pub use self::core::BRAKE_SMOOTHING_SPEED;
+pub use ports::{Exchange, LoadConvention, BRAKE_SMOOTHING_SPEED};
 pub use assembly::{default_carrier_pin, default_sun_hub_torsional};
 pub use bodies::StageBodies;
 pub use layout::{Layout, StageDofs};
@@ -45,6 +46,8 @@ pub enum Drive {
 pub struct ModelOptions {
     pub fidelity: Fidelity,
     pub drive: Drive,
+    /// How `Inputs::load_torque` acts on the load rotor.
+    pub load: LoadConvention,
 }
 
 impl Default for ModelOptions {
@@ -52,6 +55,7 @@ impl Default for ModelOptions {
         ModelOptions {
             fidelity: Fidelity::Flexible,
             drive: Drive::Speed,
+            load: LoadConvention::Brake,
         }
     }
 }
@@ -63,8 +67,15 @@ pub struct Inputs {
     pub input_speed: f64,
     /// N.m, used in `Drive::Torque`.
     pub input_torque: f64,
-    /// N.m, brake torque on the load, opposing its rotation.
+    /// N.m, the load's torque against the rotation of the load rotor (`LoadConvention`).
     pub load_torque: f64,
+    /// N.m.s/rad, d(input_torque)/dw of the drive at the drive rotor's speed, used in
+    /// `Drive::Torque`: within a step the drive torque is input_torque + input_torque_slope
+    /// (w - w_0), w_0 the speed at the start of the step (`ports`). 0: held.
+    pub input_torque_slope: f64,
+    /// N.m.s/rad, d(load_torque)/dw of the load at the load rotor's speed: within a step the
+    /// load torque is load_torque + load_torque_slope (w - w_0). 0: held.
+    pub load_torque_slope: f64,
 }
 
 /// Everything that evolves in time: plain data, so an FMU can copy and serialize it.
@@ -186,7 +197,7 @@ impl Model {
         for (i, b) in asm.bodies.iter().enumerate() {
             b.check(i).map_err(ModelError::Other)?;
         }
-        let core = core::Core::new(asm, tables, options.drive).map_err(ModelError::Other)?;
+        let core = core::Core::new(asm, tables, options.drive, options.load).map_err(ModelError::Other)?;
         let scratch = core.new_scratch();
         let n = core.asm.layout.len;
         let mut model = Model {

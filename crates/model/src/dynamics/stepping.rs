@@ -5,6 +5,7 @@
 //! a substep and the opening one of the next are applied as one full kick (the same scheme,
 //! leapfrog form).
 
+use super::ports::Exchange;
 use super::{Drive, Inputs, Model, Outputs, State, StepError};
 
 /// Largest plausible angular speed of any body, rad/s (about 95 000 rpm).
@@ -45,6 +46,8 @@ impl Model {
         if self.options.drive == Drive::Speed {
             state.v[drive] = inputs.input_speed;
         }
+        // The speeds the master passed on to the drive and the load at the start of the step.
+        let exchange = Exchange::of(&self.core.asm.layout, &state.v);
         let dt = h / subs;
         let half = 0.5 * dt;
         let sc = &mut self.scratch;
@@ -58,7 +61,7 @@ impl Model {
             *qi += dt * *vi;
         }
         for i in 1..=steps {
-            self.core.accelerations(inputs, dt, sc);
+            self.core.accelerations(inputs, &exchange, dt, sc);
             if i == steps {
                 for (vi, ai) in sc.v[..n].iter_mut().zip(&sc.a[..n]) {
                     *vi += half * ai;
@@ -92,8 +95,9 @@ impl Model {
             state.v[self.core.asm.layout.drive] = inputs.input_speed;
         }
         self.scratch.load(&state.q, &state.v, &state.a);
+        let exchange = Exchange::of(&self.core.asm.layout, &state.v);
         // The state's own instant: stiffnesses at the point (no substep to average over).
-        self.core.accelerations(inputs, 0.0, &mut self.scratch);
+        self.core.accelerations(inputs, &exchange, 0.0, &mut self.scratch);
         self.scratch.store(&mut state.q, &mut state.v, &mut state.a);
     }
 
