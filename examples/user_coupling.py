@@ -169,12 +169,40 @@ def steady_state(r: dict[str, np.ndarray], window: float = 0.3) -> dict[str, flo
     }
 
 
+def plot(r: dict[str, np.ndarray], path: Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = r["time"]
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4), sharex=True)
+    ax[0].plot(t, r["gearbox.input_shaft_speed"] * 60 / (2 * np.pi), label="gearbox input (rpm)")
+    ax[0].plot(t, r["gearbox.output_shaft_speed"] * 60 / (2 * np.pi) * RATIO, "--",
+               label="output x ratio (rpm)")
+    ax[0].set_ylabel("speed (rpm)")
+    ax[1].plot(t, r["motor.shaft_torque"], label="coupling torque at the input")
+    ax[1].plot(t, r["fan.torque"] / RATIO, "--", label="fan torque / ratio")
+    ax[1].axhline(2 * 274.2857142857143 / RATIO, color="k", lw=0.8, ls=":", label="twice the rated torque")
+    ax[1].set_ylabel("torque (N.m)")
+    for x in ax:
+        x.set_xlabel("time (s)")
+        x.grid(True, alpha=0.3)
+        x.legend(fontsize=8)
+    fig.suptitle(f"User's servo motor -> gearbox (drive_mode 2) -> fan, from rest ({title})")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--master", choices=["libcosim", "jacobi", "gauss-seidel"], default="libcosim")
     p.add_argument("--step", type=float, default=1e-4)
     p.add_argument("--duration", type=float, default=1.5)
     p.add_argument("--no-slope", action="store_true", help="leave load_torque_slope unconnected")
+    p.add_argument("--plot", type=Path, help="write speeds and torques against time to this PNG")
     a = p.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         fmus = build_user_fmus(Path(tmp))
@@ -182,6 +210,8 @@ def main() -> None:
             r = run_libcosim(fmus, a.step, a.duration, slope=not a.no_slope)
         else:
             r = run_fmpy(fmus, a.master, a.step, a.duration, slope=not a.no_slope)
+    if a.plot:
+        plot(r, a.plot, f"{a.master}, step {a.step:g} s")
     s = steady_state(r)
     print(f"{a.master}, step {a.step:g} s, slope port {'unconnected' if a.no_slope else 'connected'}:")
     print(f"  input speed {s['input_speed_rpm']:.1f} rpm, speed ratio {s['speed_ratio']:.3f} "

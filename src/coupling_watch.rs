@@ -161,7 +161,9 @@ impl CouplingWatch {
         let growing = h.windows(2).all(|w| w[1].largest >= w[0].largest)
             && last.largest > GROWTH * first.largest
             && last.largest > SMALL * scale;
-        let sustained = h.iter().all(|b| b.largest > LARGE * b.mean.abs().max(f64::MIN_POSITIVE));
+        let sustained = h
+            .iter()
+            .all(|b| b.largest > LARGE * b.mean.abs().max(f64::MIN_POSITIVE));
         // The oscillation is the coupling's only if the port is stiff enough for it to be: the
         // mesh harmonics near the step rate oscillate too, at any stiffness.
         let stiff = slope.abs() > limit;

@@ -86,8 +86,9 @@ def parameters(fmu_dir: Path) -> dict[str, list[tuple[str, str, object]]]:
         ],
         "gearbox": [
             ("drive_mode", "Integer", 2),  # driven by torque: the motor's coupling
-            # The initial rigid rotation (the motor starts at the same speed).
-            ("input_speed", "Real", INPUT_SPEED),
+            # The initial rigid rotation (the motor starts at the same speed); in drive_mode 2
+            # the gearbox starts at initial_input_speed, from rest by default.
+            ("initial_input_speed", "Real", INPUT_SPEED),
         ],
         "brake": [
             ("characteristic", "Integer", 1),

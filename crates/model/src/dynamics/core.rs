@@ -4,8 +4,8 @@
 
 use super::assembly::Assembly;
 use super::hot::HotMeshes;
-use super::springs::byte;
 use super::ports::{Exchange, LoadConvention};
+use super::springs::byte;
 use super::{Drive, Inputs};
 use crate::stiffness::StageTables;
 use nalgebra::DMatrix;

@@ -20,10 +20,10 @@ mod ports;
 mod springs;
 mod stepping;
 
-pub use ports::{Exchange, LoadConvention, BRAKE_SMOOTHING_SPEED};
 pub use assembly::{default_carrier_pin, default_sun_hub_torsional};
 pub use bodies::StageBodies;
 pub use layout::{Layout, StageDofs};
+pub use ports::{Exchange, LoadConvention, BRAKE_SMOOTHING_SPEED};
 
 use crate::description::{CrackLevel, DescriptionError, GearboxDescription};
 use crate::geometry::{stage_geometry, StageGeometry};
@@ -197,7 +197,8 @@ impl Model {
         for (i, b) in asm.bodies.iter().enumerate() {
             b.check(i).map_err(ModelError::Other)?;
         }
-        let core = core::Core::new(asm, tables, options.drive, options.load).map_err(ModelError::Other)?;
+        let core =
+            core::Core::new(asm, tables, options.drive, options.load).map_err(ModelError::Other)?;
         let scratch = core.new_scratch();
         let n = core.asm.layout.len;
         let mut model = Model {

@@ -107,8 +107,14 @@ mod tests {
             load_speed: 6.9,
         };
         for w in [-3.0, 0.0, 6.9, 1e4] {
-            assert_eq!(inputs(0.0).load_torque_at(w, &x).to_bits(), 274f64.to_bits());
-            assert_eq!(inputs(0.0).drive_torque_at(w, &x).to_bits(), 10f64.to_bits());
+            assert_eq!(
+                inputs(0.0).load_torque_at(w, &x).to_bits(),
+                274f64.to_bits()
+            );
+            assert_eq!(
+                inputs(0.0).drive_torque_at(w, &x).to_bits(),
+                10f64.to_bits()
+            );
         }
     }
 

@@ -97,7 +97,8 @@ impl Model {
         self.scratch.load(&state.q, &state.v, &state.a);
         let exchange = Exchange::of(&self.core.asm.layout, &state.v);
         // The state's own instant: stiffnesses at the point (no substep to average over).
-        self.core.accelerations(inputs, &exchange, 0.0, &mut self.scratch);
+        self.core
+            .accelerations(inputs, &exchange, 0.0, &mut self.scratch);
         self.scratch.store(&mut state.q, &mut state.v, &mut state.a);
     }
 
