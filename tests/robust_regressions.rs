@@ -249,11 +249,8 @@ fn implausible_stiffness_is_refused_naming_the_field_and_the_eigen_solver_is_bou
     // translational coordinate, stepped at its own modal limit, does not deflate in the cap:
     // an error, in milliseconds.
     use gearbox_model::description::CrackLevel;
-    use gearbox_model::dynamics::{linear, Drive, Fidelity, Model, ModelOptions};
-    let options = ModelOptions {
-        fidelity: Fidelity::Flexible,
-        drive: Drive::Speed,
-    };
+    use gearbox_model::dynamics::{linear, Model, ModelOptions};
+    let options = ModelOptions::default();
     let model = Model::new(&GearboxDescription::paper(), options, CrackLevel::HEALTHY).unwrap();
     let mut lin = model.linearised(0.0);
     let [x, y, _] = model.layout().stages[0].sun();
