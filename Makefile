@@ -88,7 +88,7 @@ sanitize: fmu
 	rm -rf "$(SANITIZE_DIR)"
 	mkdir -p "$(SANITIZE_DIR)/fmu dir"
 	cd "$(SANITIZE_DIR)/fmu dir" && unzip -q "$(abspath $(FMU))"
-	gcc -std=c11 -Wall -Wextra -Werror -g -O1 -o "$(SANITIZE_DIR)/harness" tests/c/harness.c -ldl -lm
+	gcc -std=c11 -Wall -Wextra -Werror -g -O1 -o "$(SANITIZE_DIR)/harness" tests/c/harness.c -ldl -lm -pthread
 	valgrind --leak-check=full --error-exitcode=1 "$(SANITIZE_DIR)/harness" "$(SANITIZE_DIR)/fmu dir"
 
 soak: venv fmu

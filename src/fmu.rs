@@ -270,7 +270,6 @@ impl FmuModel for GearboxFmu {
             ));
         }
         Ok(())
-
     }
 
     fn take_notices(&mut self) -> Vec<Notice> {

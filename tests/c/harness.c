@@ -13,6 +13,7 @@
 #define _GNU_SOURCE
 #include <dlfcn.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -391,6 +392,75 @@ static void abuse(void) {
     }
 }
 
+/* Issue 14, finding 1: a host calling the FMU from a worker thread with a small stack. The
+ * gearbox file nests inline tables 30 deep; the FMU refuses it before its recursive TOML parser
+ * sees it (it overflowed a 128 kB stack: SIGSEGV). */
+typedef struct {
+    const char *file;
+    fmi2Status exit_status;
+    LogBook book;
+} SmallStackRun;
+
+static void *small_stack_body(void *arg) {
+    SmallStackRun *run = arg;
+    fmi2CallbackFunctions cb = {logger, NULL, NULL, NULL, &run->book};
+    fmi2Component c = F.instantiate("small stack", fmi2CoSimulation, guid, resource_uri, &cb, 0, 0);
+    if (!c) return NULL;
+    const fmi2ValueReference file_vr = VR_GEARBOX_FILE;
+    F.setString(c, &file_vr, 1, &run->file);
+    F.setupExperiment(c, 0, 0, 0, 0, 0);
+    F.enterInit(c);
+    run->exit_status = F.exitInit(c);
+    F.freeInstance(c);
+    return NULL;
+}
+
+static void small_stack(void) {
+    char path[] = "/tmp/pg-harness-nested-XXXXXX";
+    int fd = mkstemp(path);
+    EXPECT(fd >= 0, "mkstemp");
+    if (fd < 0) return;
+    FILE *f = fdopen(fd, "w");
+    fprintf(f, "name = \"x\"\nkey = ");
+    for (int i = 0; i < 30; i++) fprintf(f, "{ a = ");
+    fprintf(f, "1");
+    for (int i = 0; i < 30; i++) fprintf(f, " }");
+    fprintf(f, "\n");
+    fclose(f);
+    SmallStackRun run = {path, fmi2OK, {0}};
+    pthread_attr_t attr;
+    pthread_attr_init(&attr);
+    pthread_attr_setstacksize(&attr, 128 * 1024);
+    pthread_t thread;
+    EXPECT(pthread_create(&thread, &attr, small_stack_body, &run) == 0, "pthread_create");
+    pthread_join(thread, NULL);
+    pthread_attr_destroy(&attr);
+    EXPECT(run.exit_status == fmi2Error, "nested file: exitInitializationMode returned %d", (int)run.exit_status);
+    EXPECT(strstr(run.book.last_error, "nest more than 8 deep") != NULL, "nested file message: %s", run.book.last_error);
+    remove(path);
+}
+
+/* Issue 14, finding 11: a step too long to take in bounded time is refused up front; the
+ * instance steps on. */
+static void long_step(void) {
+    LogBook book = {0};
+    fmi2CallbackFunctions cb = {logger, NULL, NULL, NULL, &book};
+    fmi2Component c = F.instantiate("long step", fmi2CoSimulation, guid, resource_uri, &cb, 0, 0);
+    EXPECT(c != NULL, "instantiate");
+    if (!c) return;
+    EXPECT_STATUS(F.setupExperiment(c, 0, 0, 0, 0, 0), fmi2OK);
+    EXPECT_STATUS(F.enterInit(c), fmi2OK);
+    EXPECT_STATUS(F.exitInit(c), fmi2OK);
+    EXPECT_STATUS(F.doStep(c, 0, 7000.0, 1), fmi2Error);
+    EXPECT_STATUS(F.doStep(c, 0, 1e300, 1), fmi2Error);
+    EXPECT(strstr(book.last_error, "1e300 s") != NULL, "long step message: %s", book.last_error);
+    EXPECT_STATUS(F.doStep(c, 0, H, 1), fmi2OK);
+    /* The same step again (finding 6): refused, the clock does not go back. */
+    EXPECT_STATUS(F.doStep(c, 0, H, 1), fmi2Error);
+    EXPECT_STATUS(F.doStep(c, H, H, 1), fmi2OK);
+    F.freeInstance(c);
+}
+
 int main(int argc, char **argv) {
     if (argc < 2) {
         fprintf(stderr, "usage: %s <unzipped FMU dir> [-v]\n", argv[0]);
@@ -440,6 +510,8 @@ int main(int argc, char **argv) {
 
     full_cycle();
     abuse();
+    small_stack();
+    long_step();
 
     dlclose(lib);
     printf("%d checks, %d failures\n", checks, failures);
