@@ -696,7 +696,8 @@ fn a_huge_user_string_is_cut_in_the_log() {
 /// Finding 8: `load_torque` was declared on [0, 10000] N.m, but from about 1190 N.m the
 /// default gearbox's stage-2 meshes deflect past the divergence check's 0.1 mm plausibility
 /// limit, and the error ("spring 35 deflects by ...") did not name the input. Fixed: declared
-/// on [0, 1000] N.m (the default gearbox runs at the top of it), and a divergence names the
+/// on [-1000, 1000] N.m (the default gearbox runs at the top of it; negative: the signed
+/// convention's overrunning load), and a divergence names the
 /// inputs it ran with (here: a gearbox with meshes ten times softer, at the same load).
 #[test]
 fn load_torque_range_is_what_the_model_carries_and_a_divergence_names_it() {
@@ -707,6 +708,9 @@ fn load_torque_range_is_what_the_model_carries_and_a_divergence_names_it() {
     let fmu = Fmu::new("over");
     assert_eq!(fmu.set_real(vr::LOAD_TORQUE, 1001.0), ERROR);
     fmu.assert_error_logged(&["load_torque = 1001 N.m is above its maximum 1000 N.m"]);
+    // The signed convention's overrunning load has the same bound.
+    assert_eq!(fmu.set_real(vr::LOAD_TORQUE, -1001.0), ERROR);
+    fmu.assert_error_logged(&["load_torque = -1001 N.m is below its minimum -1000 N.m"]);
 
     let dir = scratch("soft");
     let mut d = GearboxDescription::paper();
