@@ -1,12 +1,53 @@
 //! The gearbox as an FMU model: `gearbox_model::dynamics::Model` behind the `FmuModel` trait.
 
 use crate::model_description::{vr, VARIABLES};
-use fmi2::uri;
+use fmi2::uri::{self, UriError};
 use fmi2::variables::Values;
-use fmi2::{FmuModel, ResourceDir};
-use gearbox_model::description::{CrackLevel, GearboxDescription};
-use gearbox_model::dynamics::{Drive, Fidelity, Inputs, Model, ModelOptions, Outputs, State};
+use fmi2::{FmuModel, ResourceDir, ResourceError};
+use gearbox_model::description::{CrackLevel, DescriptionError, GearboxDescription};
+use gearbox_model::dynamics::{
+    Drive, Fidelity, Inputs, Model, ModelError, ModelOptions, Outputs, State, StepError,
+};
 use serde::{Deserialize, Serialize};
+
+/// Why the gearbox FMU refused a call; each variant names the parameter, file or state part at
+/// fault. The FMI layer logs the text.
+#[derive(Debug, thiserror::Error)]
+pub enum GearboxError {
+    #[error("the built-in gearbox (gearbox_file is empty): {0}")]
+    BuiltIn(#[source] DescriptionError),
+    #[error("gearbox_file is empty, so the gearbox is read from resources/gearbox.toml, but {0}")]
+    NoResources(#[source] ResourceError),
+    #[error("gearbox_file: {0}")]
+    GearboxFileUri(#[source] UriError),
+    #[error("gearbox_file: {0}")]
+    GearboxFile(#[source] DescriptionError),
+    #[error("the gearbox has {stages} stage(s); this FMU's outputs name two carriers")]
+    StageCount { stages: usize },
+    #[error("drive_mode must be 1 or 2, got {0}")]
+    DriveMode(i32),
+    #[error("cannot build the gearbox model: {0}")]
+    Build(#[source] ModelError),
+    #[error("crack: {0}")]
+    Crack(#[source] ModelError),
+    #[error("initial outputs: {0}")]
+    InitialOutputs(#[source] StepError),
+    #[error("{0}")]
+    Step(#[source] StepError),
+    /// A restored FMU state that does not fit the built gearbox.
+    #[error("its model state {part} has {found} coordinates, this gearbox has {expected}")]
+    StateSize {
+        part: &'static str,
+        found: usize,
+        expected: usize,
+    },
+    #[error("its model state {part} holds a non-finite number")]
+    StateNotFinite { part: &'static str },
+    #[error("its model time or drive angle is not finite")]
+    StateClockNotFinite,
+    #[error("its outputs do not fit this gearbox")]
+    StateOutputs,
+}
 
 /// The gearbox model with its state, inputs and outputs of the current step.
 pub struct GearboxFmu {
@@ -25,22 +66,20 @@ pub struct GearboxState {
 /// Reads the gearbox: `gearbox_file` (a path or a file:// URI), or when it is empty the built-in
 /// gearbox the FMU ships as `resources/gearbox.toml` (without a resource location: the same
 /// description compiled in).
-fn load_description(file: &str, resources: &ResourceDir) -> Result<GearboxDescription, String> {
+fn load_description(
+    file: &str,
+    resources: &ResourceDir,
+) -> Result<GearboxDescription, GearboxError> {
     if file.is_empty() {
         return match resources {
-            Ok(Some(dir)) => {
-                let path = dir.join("gearbox.toml");
-                GearboxDescription::from_file(&path)
-                    .map_err(|e| format!("the built-in gearbox (gearbox_file is empty): {e}"))
-            }
+            Ok(Some(dir)) => GearboxDescription::from_file(&dir.join("gearbox.toml"))
+                .map_err(GearboxError::BuiltIn),
             Ok(None) => Ok(GearboxDescription::paper()),
-            Err(e) => Err(format!(
-                "gearbox_file is empty, so the gearbox is read from resources/gearbox.toml, but {e}"
-            )),
+            Err(e) => Err(GearboxError::NoResources(e.clone())),
         };
     }
-    let path = uri::path_or_uri(file).map_err(|e| format!("gearbox_file: {e}"))?;
-    GearboxDescription::from_file(&path).map_err(|e| format!("gearbox_file: {e}"))
+    let path = uri::path_or_uri(file).map_err(GearboxError::GearboxFileUri)?;
+    GearboxDescription::from_file(&path).map_err(GearboxError::GearboxFile)
 }
 
 fn crack(values: &Values) -> CrackLevel {
@@ -104,19 +143,19 @@ impl FmuModel for GearboxFmu {
     const VARIABLES: &'static [fmi2::variables::Variable] = crate::model_description::VARIABLES;
     const LOG_CATEGORIES: &'static [&'static str] = crate::model_description::LOG_CATEGORIES;
     type State = GearboxState;
+    type Error = GearboxError;
 
-    fn build(values: &Values, resources: &ResourceDir) -> Result<Self, String> {
+    fn build(values: &Values, resources: &ResourceDir) -> Result<Self, GearboxError> {
         let desc = load_description(values.string(VARIABLES, vr::GEARBOX_FILE), resources)?;
         if desc.stages.len() < 2 {
-            return Err(format!(
-                "the gearbox has {} stage(s); this FMU's outputs name two carriers",
-                desc.stages.len()
-            ));
+            return Err(GearboxError::StageCount {
+                stages: desc.stages.len(),
+            });
         }
         let drive = match values.integer(VARIABLES, vr::DRIVE_MODE) {
             1 => Drive::Speed,
             2 => Drive::Torque,
-            other => return Err(format!("drive_mode must be 1 or 2, got {other}")),
+            other => return Err(GearboxError::DriveMode(other)),
         };
         let fidelity = if values.boolean(VARIABLES, vr::FLEXIBLE_BODIES) {
             Fidelity::Flexible
@@ -124,7 +163,7 @@ impl FmuModel for GearboxFmu {
             Fidelity::Rigid
         };
         let model = Model::new(&desc, ModelOptions { fidelity, drive }, crack(values))
-            .map_err(|e| format!("cannot build the gearbox model: {e}"))?;
+            .map_err(GearboxError::Build)?;
         let state = model.initial_state(&inputs(values));
         let outputs = model.new_outputs();
         Ok(GearboxFmu {
@@ -134,17 +173,15 @@ impl FmuModel for GearboxFmu {
         })
     }
 
-    fn update_parameters(&mut self, values: &Values) -> Result<(), String> {
+    fn update_parameters(&mut self, values: &Values) -> Result<(), GearboxError> {
         let crack = crack(values);
         if crack != self.model.crack() {
-            self.model
-                .set_crack(crack)
-                .map_err(|e| format!("crack: {e}"))?;
+            self.model.set_crack(crack).map_err(GearboxError::Crack)?;
         }
         Ok(())
     }
 
-    fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), GearboxError> {
         let inputs = inputs(values);
         self.state = self.model.initial_state(&inputs);
         self.state.time = start_time;
@@ -155,17 +192,17 @@ impl FmuModel for GearboxFmu {
         let h = model.internal_step();
         model
             .advance(&mut state, &inputs, h, &mut self.outputs)
-            .map_err(|e| format!("initial outputs: {e}"))?;
+            .map_err(GearboxError::InitialOutputs)?;
         write_outputs(&self.outputs, values);
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, time: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut Values, time: f64, h: f64) -> Result<(), GearboxError> {
         let inputs = inputs(values);
         self.state.time = time;
         self.model
             .advance(&mut self.state, &inputs, h, &mut self.outputs)
-            .map_err(|e| e.to_string())?;
+            .map_err(GearboxError::Step)?;
         write_outputs(&self.outputs, values);
         Ok(())
     }
@@ -182,26 +219,26 @@ impl FmuModel for GearboxFmu {
         self.outputs.clone_from(&state.outputs);
     }
 
-    fn check_state(&self, state: &GearboxState) -> Result<(), String> {
+    fn check_state(&self, state: &GearboxState) -> Result<(), GearboxError> {
         let (s, mine) = (&state.state, &self.state);
-        for (name, theirs, ours) in [
+        for (part, theirs, ours) in [
             ("q", &s.q, &mine.q),
             ("v", &s.v, &mine.v),
             ("a", &s.a, &mine.a),
         ] {
             if theirs.len() != ours.len() {
-                return Err(format!(
-                    "its model state {name} has {} coordinates, this gearbox has {}",
-                    theirs.len(),
-                    ours.len()
-                ));
+                return Err(GearboxError::StateSize {
+                    part,
+                    found: theirs.len(),
+                    expected: ours.len(),
+                });
             }
             if theirs.iter().any(|x| !x.is_finite()) {
-                return Err(format!("its model state {name} holds a non-finite number"));
+                return Err(GearboxError::StateNotFinite { part });
             }
         }
         if !(s.time.is_finite() && s.drive_angle.is_finite()) {
-            return Err("its model time or drive angle is not finite".into());
+            return Err(GearboxError::StateClockNotFinite);
         }
         let o = &state.outputs;
         if o.carrier_angular_acceleration.len() != self.outputs.carrier_angular_acceleration.len()
@@ -210,7 +247,7 @@ impl FmuModel for GearboxFmu {
             || o.mesh_force.len() != self.outputs.mesh_force.len()
             || o.mesh_stiffness.len() != self.outputs.mesh_stiffness.len()
         {
-            return Err("its outputs do not fit this gearbox".into());
+            return Err(GearboxError::StateOutputs);
         }
         Ok(())
     }

@@ -6,7 +6,7 @@
 
 mod fmu;
 
-pub use fmu::{GearboxFmu, GearboxState};
+pub use fmu::{GearboxError, GearboxFmu, GearboxState};
 
 /// The tables build.rs generates from `modelDescription/PlanetaryGearbox.xml`.
 pub mod model_description {

@@ -1,7 +1,7 @@
 //! Every rejection rule of the gearbox description, broken once each, and the round trips.
 //! A rule that stopped firing, or fired on the wrong field, fails here.
 
-use gearbox_model::description::{CrackLevel, GearboxDescription};
+use gearbox_model::description::{CrackLevel, DescriptionError, GearboxDescription};
 
 /// Applies `edit` to the paper gearbox and expects a rejection naming `field`.
 fn rejects(field: &str, edit: impl FnOnce(&mut GearboxDescription)) {
@@ -10,8 +10,11 @@ fn rejects(field: &str, edit: impl FnOnce(&mut GearboxDescription)) {
     let e = d
         .validate()
         .expect_err(&format!("expected {field} to be rejected"));
-    assert_eq!(e.field, field, "wrong field for: {e}");
-    assert!(!e.reason.is_empty());
+    assert_eq!(e.field(), field, "wrong field for: {e}");
+    assert!(
+        matches!(&e, DescriptionError::Invalid { reason, .. } if !reason.is_empty()),
+        "{e:?}"
+    );
 }
 
 #[test]
@@ -125,25 +128,25 @@ fn a_crack_outside_the_gearbox_or_the_tooth_is_rejected() {
         through,
     };
     assert_eq!(
-        level(1.2, 0.0, false).validate(w).unwrap_err().field,
+        level(1.2, 0.0, false).validate(w).unwrap_err().field(),
         "crack_depth"
     );
     assert_eq!(
-        level(f64::NAN, 0.0, true).validate(w).unwrap_err().field,
+        level(f64::NAN, 0.0, true).validate(w).unwrap_err().field(),
         "crack_depth"
     );
     assert_eq!(
-        level(0.5, 11e-3, false).validate(w).unwrap_err().field,
+        level(0.5, 11e-3, false).validate(w).unwrap_err().field(),
         "crack_width"
     );
     assert_eq!(
-        level(0.5, -1e-3, false).validate(w).unwrap_err().field,
+        level(0.5, -1e-3, false).validate(w).unwrap_err().field(),
         "crack_width"
     );
     // Through the width: the width is ignored, but not if it is garbage.
     assert!(level(0.5, 11e-3, true).validate(w).is_ok());
     assert_eq!(
-        level(0.5, f64::NAN, true).validate(w).unwrap_err().field,
+        level(0.5, f64::NAN, true).validate(w).unwrap_err().field(),
         "crack_width"
     );
     assert!(level(0.8, 10e-3, false).validate(w).is_ok());
@@ -152,17 +155,26 @@ fn a_crack_outside_the_gearbox_or_the_tooth_is_rejected() {
 #[test]
 fn bad_toml_names_the_field_or_the_file() {
     let e = GearboxDescription::from_toml_str("this is not toml").unwrap_err();
-    assert_eq!(e.field, "TOML");
+    assert_eq!(e.field(), "TOML");
     let text = GearboxDescription::paper()
         .to_toml_string()
         .replace("sun_teeth = 20", "sun_tooth = 20");
     let e = GearboxDescription::from_toml_str(&text).unwrap_err();
-    assert!(e.reason.contains("sun_tooth"), "{e}");
+    assert!(
+        matches!(&e, DescriptionError::Syntax { message, .. } if message.contains("sun_tooth")),
+        "{e:?}"
+    );
     let dir = std::env::temp_dir();
     let e = GearboxDescription::from_file(&dir).unwrap_err();
+    assert!(
+        matches!(&e, DescriptionError::NotAFile { file, .. } if *file == dir),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("is a directory"), "{e}");
     let missing = dir.join("no-such-gearbox-file.toml");
     let e = GearboxDescription::from_file(&missing).unwrap_err();
+    assert_eq!(e.file(), Some(missing.as_path()));
+    assert!(matches!(e, DescriptionError::Unreadable { .. }), "{e:?}");
     assert!(e.to_string().contains("no-such-gearbox-file.toml"), "{e}");
 }
 
@@ -174,8 +186,9 @@ fn a_description_read_from_a_file_is_validated() {
     std::fs::write(&path, d.to_toml_string()).unwrap();
     let e = GearboxDescription::from_file(&path).unwrap_err();
     std::fs::remove_file(&path).ok();
-    assert!(e.field.ends_with("stage[0].ring_teeth"), "{e}");
-    assert!(e.field.contains("gearbox-desc-test"), "{e}");
+    assert_eq!(e.field(), "stage[0].ring_teeth", "{e}");
+    assert_eq!(e.file(), Some(path.as_path()), "{e}");
+    assert!(e.to_string().contains("gearbox-desc-test"), "{e}");
 }
 
 #[test]
@@ -186,8 +199,12 @@ fn a_value_of_the_wrong_type_names_its_field_and_line() {
         1,
     );
     let e = GearboxDescription::from_toml_str(&text).unwrap_err();
-    assert_eq!(e.field, "stage[0].sun_teeth", "{e}");
-    assert!(e.reason.contains("line "), "{e}");
+    assert_eq!(e.field(), "stage[0].sun_teeth", "{e}");
+    assert!(
+        matches!(e, DescriptionError::Syntax { at: Some((line, _)), .. } if line > 1),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("line "), "{e}");
 }
 
 #[cfg(unix)]
@@ -195,5 +212,6 @@ fn a_value_of_the_wrong_type_names_its_field_and_line() {
 fn a_device_is_refused_without_reading_it() {
     // /dev/zero reports length 0 and never ends: it must be refused from its metadata.
     let e = GearboxDescription::from_file(std::path::Path::new("/dev/zero")).unwrap_err();
+    assert!(matches!(e, DescriptionError::NotAFile { .. }), "{e:?}");
     assert!(e.to_string().contains("not a regular file"), "{e}");
 }

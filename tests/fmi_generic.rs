@@ -50,18 +50,20 @@ impl FmuModel for Toy {
     const VARIABLES: &'static [Variable] = TOY_VARIABLES;
     const LOG_CATEGORIES: &'static [&'static str] = &["logEvents", "logStatusError"];
     type State = f64;
+    /// The toy never refuses a call (its failures are a panic and a NaN, caught by the FMI layer).
+    type Error = std::convert::Infallible;
 
-    fn build(_: &Values, _: &ResourceDir) -> Result<Self, String> {
+    fn build(_: &Values, _: &ResourceDir) -> Result<Self, Self::Error> {
         Ok(Toy { y: 0.0 })
     }
-    fn update_parameters(&mut self, _: &Values) -> Result<(), String> {
+    fn update_parameters(&mut self, _: &Values) -> Result<(), Self::Error> {
         Ok(())
     }
-    fn initialize(&mut self, values: &mut Values, _: f64) -> Result<(), String> {
+    fn initialize(&mut self, values: &mut Values, _: f64) -> Result<(), Self::Error> {
         values.set_real(TOY_VARIABLES, 2, 0.0);
         Ok(())
     }
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), Self::Error> {
         let u = values.real(TOY_VARIABLES, 1);
         if u == 13.0 {
             panic!("the toy model panicked on purpose");

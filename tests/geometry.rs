@@ -163,8 +163,11 @@ fn rejects(field: &str, edit: impl FnOnce(&mut GearboxDescription)) {
     d.validate()
         .expect("the description rules accept this edit");
     let e = stage_geometry(&d, 0).expect_err(&format!("expected {field} to be rejected"));
-    assert_eq!(e.field, field, "wrong field for: {e}");
-    assert!(!e.reason.is_empty());
+    assert_eq!(e.field(), field, "wrong field for: {e}");
+    assert!(
+        matches!(&e, gearbox_model::description::DescriptionError::Invalid { reason, .. } if !reason.is_empty()),
+        "{e:?}"
+    );
 }
 
 #[test]
@@ -200,5 +203,5 @@ fn geometry_that_cannot_mesh_is_rejected_with_its_field() {
 #[test]
 fn a_missing_stage_is_rejected() {
     let d = GearboxDescription::paper();
-    assert_eq!(stage_geometry(&d, 2).unwrap_err().field, "stage");
+    assert_eq!(stage_geometry(&d, 2).unwrap_err().field(), "stage");
 }

@@ -253,6 +253,6 @@ fn a_missing_shaft_is_zero_stiffness_and_a_negative_one_is_refused() {
         let mut bad = example();
         edit(&mut bad);
         let e = bad.validate().expect_err(field);
-        assert_eq!(e.field, field, "{e}");
+        assert_eq!(e.field(), field, "{e}");
     }
 }

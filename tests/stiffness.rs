@@ -5,7 +5,7 @@ use gearbox_model::description::{CrackLevel, GearboxDescription};
 use gearbox_model::geometry::{stage_geometry, StageGeometry};
 use gearbox_model::stiffness::{
     cracked_table, max_crack_depth, max_mesh_stiffness, mean_mesh_stiffness, min_mesh_stiffness,
-    stage_tables, CrackPath, Fidelity, FoundationFit, PairTable, StageTables,
+    stage_tables, CrackParabola, Fidelity, FoundationFit, PairTable, StageTables,
 };
 
 fn paper(i: usize) -> (GearboxDescription, StageGeometry) {
@@ -148,7 +148,7 @@ fn the_maximal_crack_reaches_the_centreline_along_the_parabola() {
     // centreline on the chord at nu = 75 deg from Q; the vertex tangent at beta = 30 deg.
     let h = 0.8765e-3;
     let (beta, nu) = (30f64.to_radians(), 75f64.to_radians());
-    let path = CrackPath::new(h, beta, nu);
+    let path = CrackParabola::new(h, beta, nu);
     let q = path.point(path.v_q);
     assert!(q.0.abs() < 1e-15 && (q.1 - h).abs() < 1e-15, "Q = {q:?}");
     let tip = path.point(path.tip_parameter(path.max_depth));
@@ -327,11 +327,11 @@ fn foundation_fit_range_is_respected_for_the_sun_and_flagged_outside() {
 fn bad_crack_levels_are_rejected_with_their_field() {
     let (d, g) = paper(0);
     let e = cracked_table(&d, &g, Fidelity::Flexible, crack(1.5, 5e-3, false)).unwrap_err();
-    assert_eq!(e.field, "crack_depth");
+    assert_eq!(e.field(), "crack_depth");
     let e = stage_tables(&d, 0, &g, Fidelity::Flexible, crack(0.5, 0.02, false)).unwrap_err();
-    assert_eq!(e.field, "crack_width");
+    assert_eq!(e.field(), "crack_width");
     let e = stage_tables(&d, 5, &g, Fidelity::Flexible, CrackLevel::HEALTHY).unwrap_err();
-    assert_eq!(e.field, "stage");
+    assert_eq!(e.field(), "stage");
 }
 
 #[test]

@@ -5,9 +5,11 @@
 #![forbid(unsafe_code)]
 
 use clap::{Parser, Subcommand, ValueEnum};
-use gearbox_model::description::{CrackLevel, GearboxDescription};
-use gearbox_model::dynamics::{Drive, Fidelity, Inputs, Model, ModelOptions, Outputs};
-use gearbox_model::modes::natural_modes;
+use gearbox_model::description::{CrackLevel, DescriptionError, GearboxDescription};
+use gearbox_model::dynamics::{
+    Drive, Fidelity, Inputs, Model, ModelError, ModelOptions, Outputs, StepError,
+};
+use gearbox_model::modes::{natural_modes, ModesError};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -29,6 +31,37 @@ fn default_load_nm() -> f64 {
             _ => None,
         })
         .expect("modelDescription/PlanetaryGearbox.xml gives load_torque a Real start value")
+}
+
+/// Why a command failed: the option, file or model step at fault. `main` prints the text.
+#[derive(Debug, thiserror::Error)]
+enum CliError {
+    #[error("{0}")]
+    Description(#[from] DescriptionError),
+    #[error("{0}")]
+    Model(#[from] ModelError),
+    #[error("{0}")]
+    Step(#[from] StepError),
+    #[error("{0}")]
+    Modes(#[from] ModesError),
+    #[error("--{option} must be a finite number, got {value}")]
+    NotFinite { option: &'static str, value: f64 },
+    #[error("--{option} must be a positive number, got {value}")]
+    NotPositive { option: &'static str, value: f64 },
+    #[error("--duration {duration} s at --sample-rate {rate} Hz gives no sample")]
+    NoSample { duration: f64, rate: f64 },
+    #[error("cannot create {}: {source}", file.display())]
+    Create {
+        file: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot write {}: {source}", file.display())]
+    Write {
+        file: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot write the modes: {0}")]
+    WriteModes(#[source] std::io::Error),
 }
 
 #[derive(Parser, Debug)]
@@ -132,9 +165,9 @@ fn main() -> ExitCode {
     }
 }
 
-fn load(path: Option<&Path>) -> Result<GearboxDescription, String> {
+fn load(path: Option<&Path>) -> Result<GearboxDescription, DescriptionError> {
     match path {
-        Some(p) => GearboxDescription::from_file(p).map_err(|e| e.to_string()),
+        Some(p) => GearboxDescription::from_file(p),
         None => Ok(GearboxDescription::paper()),
     }
 }
@@ -143,23 +176,23 @@ fn rpm_to_rad_s(rpm: f64) -> f64 {
     rpm * std::f64::consts::PI / 30.0
 }
 
-fn finite(name: &str, x: f64) -> Result<f64, String> {
-    if x.is_finite() {
-        Ok(x)
+fn finite(option: &'static str, value: f64) -> Result<f64, CliError> {
+    if value.is_finite() {
+        Ok(value)
     } else {
-        Err(format!("--{name} must be a finite number, got {x}"))
+        Err(CliError::NotFinite { option, value })
     }
 }
 
-fn positive(name: &str, x: f64) -> Result<f64, String> {
-    if x.is_finite() && x > 0.0 {
-        Ok(x)
+fn positive(option: &'static str, value: f64) -> Result<f64, CliError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
     } else {
-        Err(format!("--{name} must be a positive number, got {x}"))
+        Err(CliError::NotPositive { option, value })
     }
 }
 
-fn simulate(a: &SimulateArgs) -> Result<(), String> {
+fn simulate(a: &SimulateArgs) -> Result<(), CliError> {
     let desc = load(a.gearbox.as_deref())?;
     let duration = positive("duration", a.duration)?;
     let rate = positive("sample-rate", a.sample_rate)?;
@@ -179,7 +212,7 @@ fn simulate(a: &SimulateArgs) -> Result<(), String> {
             DriveArg::Torque => Drive::Torque,
         },
     };
-    let mut model = Model::new(&desc, options, crack).map_err(|e| e.to_string())?;
+    let mut model = Model::new(&desc, options, crack)?;
     let load_torque = finite("load-torque", a.load_torque)?;
     let input_torque = match a.input_torque {
         Some(t) => finite("input-torque", t)?,
@@ -192,24 +225,25 @@ fn simulate(a: &SimulateArgs) -> Result<(), String> {
     };
     let samples = (duration * rate).round() as u64;
     if samples == 0 {
-        return Err(format!(
-            "--duration {duration} s at --sample-rate {rate} Hz gives no sample"
-        ));
+        return Err(CliError::NoSample { duration, rate });
     }
-    let file = std::fs::File::create(&a.out)
-        .map_err(|e| format!("cannot create {}: {e}", a.out.display()))?;
+    let file = std::fs::File::create(&a.out).map_err(|source| CliError::Create {
+        file: a.out.clone(),
+        source,
+    })?;
     let mut w = std::io::BufWriter::new(file);
     let mut state = model.initial_state(&inputs);
     let mut out = model.new_outputs();
-    let write_err = |e: std::io::Error| format!("cannot write {}: {e}", a.out.display());
+    let write_err = |source| CliError::Write {
+        file: a.out.clone(),
+        source,
+    };
     writeln!(w, "{}", header(&model).join(",")).map_err(write_err)?;
     let h = 1.0 / rate;
     let started = std::time::Instant::now();
     let mut next_report = 0.1;
     for i in 0..samples {
-        model
-            .advance(&mut state, &inputs, h, &mut out)
-            .map_err(|e| e.to_string())?;
+        model.advance(&mut state, &inputs, h, &mut out)?;
         // Sample times from the counter: exact, unlike a running sum of steps.
         write_row(&mut w, (i + 1) as f64 / rate, &out).map_err(write_err)?;
         let done = (i + 1) as f64 / samples as f64;
@@ -294,7 +328,7 @@ fn write_row(w: &mut impl Write, t: f64, o: &Outputs) -> std::io::Result<()> {
     w.write_all(b"\n")
 }
 
-fn modes(a: &ModesArgs) -> Result<(), String> {
+fn modes(a: &ModesArgs) -> Result<(), CliError> {
     let desc = load(a.gearbox.as_deref())?;
     let options = ModelOptions {
         fidelity: if a.rigid {
@@ -304,14 +338,14 @@ fn modes(a: &ModesArgs) -> Result<(), String> {
         },
         drive: Drive::Speed,
     };
-    let model = Model::new(&desc, options, CrackLevel::HEALTHY).map_err(|e| e.to_string())?;
+    let model = Model::new(&desc, options, CrackLevel::HEALTHY)?;
     let speed = rpm_to_rad_s(finite("speed", a.speed)?);
-    let modes = natural_modes(&model, speed).map_err(|e| e.to_string())?;
+    let modes = natural_modes(&model, speed)?;
     let mut o = std::io::stdout().lock();
     match print_modes(&mut o, a, &desc, &modes) {
         // A closed pipe (`gearbox modes | head`) is the reader's choice, not an error.
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        r => r.map_err(|e| format!("cannot write the modes: {e}")),
+        r => r.map_err(CliError::WriteModes),
     }
 }
 

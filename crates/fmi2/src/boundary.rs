@@ -3,7 +3,6 @@
 
 use super::instance::{Fail, Instance, Outcome};
 use super::logger::Logger;
-use super::mode::Mode;
 use super::model::FmuModel;
 use super::types::{fmi2Component, fmi2Status, fmi2String};
 use std::any::Any;
@@ -41,10 +40,10 @@ pub unsafe fn with_instance<M: FmuModel>(
         // SAFETY: by this function's contract `instance` is a live Instance<M>; the borrow ends
         // with this closure.
         let inst = unsafe { &mut *instance };
-        if inst.mode.bit() & mask == 0 {
+        if inst.mode().bit() & mask == 0 {
             return Err(Fail::error(format!(
                 "illegal call sequence: not allowed in state {:?}",
-                inst.mode
+                inst.mode()
             )));
         }
         body(inst)
@@ -59,7 +58,7 @@ pub unsafe fn with_instance<M: FmuModel>(
             fail.status
         }
         Err(panic) => {
-            inst.mode = Mode::Error;
+            inst.set_error_mode();
             let text = panic_text(panic.as_ref());
             let _ = catch_unwind(AssertUnwindSafe(|| {
                 inst.logger.log(

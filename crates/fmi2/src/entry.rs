@@ -6,7 +6,7 @@ use super::boundary::{c_str, guard, out, slice, slice_mut, with_instance};
 use super::instance::{Fail, Instance, Snapshot};
 use super::logger::Logger;
 use super::mode;
-use super::model::FmuModel;
+use super::model::{FmuModel, ResourceDir, ResourceError};
 use super::types::*;
 use super::uri;
 use super::variables::{Kind, Value};
@@ -20,15 +20,15 @@ pub fn get_version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-fn resource_dir(location: Option<&str>) -> super::model::ResourceDir {
+fn resource_dir(location: Option<&str>) -> ResourceDir {
     match location {
         None | Some("") => Ok(None),
-        Some(s) if s.starts_with("file:") => uri::file_uri_to_path(s)
-            .map(Some)
-            .map_err(|e| format!("resourceLocation: {e}")),
+        Some(s) if s.starts_with("file:") => Ok(Some(uri::file_uri_to_path(s)?)),
         // Some importers pass a plain absolute path.
         Some(s) if s.starts_with('/') => Ok(Some(s.into())),
-        Some(s) => Err(format!("resourceLocation \"{s}\" is not a file: URI")),
+        Some(s) => Err(ResourceError::NotFileUri {
+            location: s.to_owned(),
+        }),
     }
 }
 

@@ -10,7 +10,8 @@ use super::variables::{Causality, Kind, Value, Values, Variability, Variable};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 
-/// A failed call: the status to return and the message to log.
+/// A failed call: the status to return and the message to log. This is where errors become
+/// text: the FMI boundary logs `message` and returns `status`.
 #[derive(Debug)]
 pub struct Fail {
     pub status: fmi2Status,
@@ -18,16 +19,18 @@ pub struct Fail {
 }
 
 impl Fail {
-    pub fn error(message: impl Into<String>) -> Fail {
+    /// An fmi2Error with the text of `message` (a typed error of the model or of this crate
+    /// becomes text here, where it is logged).
+    pub fn error(message: impl std::fmt::Display) -> Fail {
         Fail {
             status: fmi2Status::fmi2Error,
-            message: message.into(),
+            message: message.to_string(),
         }
     }
-    pub fn discard(message: impl Into<String>) -> Fail {
+    pub fn discard(message: impl std::fmt::Display) -> Fail {
         Fail {
             status: fmi2Status::fmi2Discard,
-            message: message.into(),
+            message: message.to_string(),
         }
     }
 }
@@ -41,10 +44,10 @@ fn time_tolerance(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
 }
 
-/// What fmi2GetFMUstate copies and fmi2SerializeFMUstate writes: the mode and the time with
-/// everything else, so a state restored into a fresh instance continues bit-identically.
+/// The instance's own part of an FMU state: the mode, the clocks and every variable's value.
+/// `Instance` holds it as one field, so that saving and restoring it is one assignment.
 #[derive(Clone, Serialize, Deserialize)]
-pub struct Snapshot<S> {
+struct InstanceState {
     mode: Mode,
     time: f64,
     start_time: f64,
@@ -53,27 +56,57 @@ pub struct Snapshot<S> {
     terminated: bool,
     last_step_status: i32,
     values: Values,
+    /// Parameters or inputs changed since the initial state was computed (before stepping).
     needs_init: bool,
+    /// The fixed-parameter values the model was built from.
     built_from: Option<Vec<Value>>,
+}
+
+impl InstanceState {
+    fn start(variables: &[Variable]) -> InstanceState {
+        InstanceState {
+            mode: Mode::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            last_successful_time: 0.0,
+            terminated: false,
+            last_step_status: 0,
+            values: Values::start(variables),
+            needs_init: true,
+            built_from: None,
+        }
+    }
+}
+
+/// What fmi2GetFMUstate copies and fmi2SerializeFMUstate writes: the instance's state with the
+/// model's, so a state restored into a fresh instance continues bit-identically. (bincode writes
+/// the fields of `instance` in place, so the bytes are those of the earlier flat layout.)
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Snapshot<S> {
+    instance: InstanceState,
     model: Option<S>,
+}
+
+/// Why a snapshot cannot be restored into this FMU, whatever its origin (a deserialized state may
+/// have been edited with its checksum recomputed).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SnapshotError {
+    #[error("it has {found} values, this FMU has {expected} variables")]
+    ValueCount { found: usize, expected: usize },
+    #[error("{variable} holds a value of another type")]
+    ValueType { variable: &'static str },
+    #[error("its mode is {mode:?} but it holds no model state")]
+    NoModelState { mode: Mode },
+    #[error("its time is not a finite number (time {time} s, start time {start_time} s)")]
+    TimeNotFinite { time: f64, start_time: f64 },
 }
 
 pub struct Instance<M: FmuModel> {
     pub logger: Logger,
-    pub mode: Mode,
-    values: Values,
+    state: InstanceState,
     resources: ResourceDir,
     model: Option<M>,
-    /// The fixed-parameter values `model` was built from.
-    built_from: Option<Vec<Value>>,
-    /// Parameters or inputs changed since the initial state was computed (before stepping).
-    needs_init: bool,
-    time: f64,
-    start_time: f64,
-    stop_time: Option<f64>,
-    last_successful_time: f64,
-    terminated: bool,
-    last_step_status: i32,
     /// fmi2GetString's results, valid until the next fmi2GetString on this instance.
     strings: Vec<CString>,
     /// The outputs before the current step, to put back if the step produced NaN or Inf.
@@ -84,27 +117,28 @@ impl<M: FmuModel> Instance<M> {
     pub fn new(logger: Logger, resources: ResourceDir) -> Instance<M> {
         Instance {
             logger,
-            mode: Mode::Instantiated,
-            values: Values::start(M::VARIABLES),
+            state: InstanceState::start(M::VARIABLES),
             resources,
             model: None,
-            built_from: None,
-            needs_init: true,
-            time: 0.0,
-            start_time: 0.0,
-            stop_time: None,
-            last_successful_time: 0.0,
-            terminated: false,
-            last_step_status: 0,
             strings: Vec::new(),
             previous_outputs: Vec::new(),
         }
     }
 
+    /// The state-machine mode (FMI 2.0, 4.2.4).
+    pub fn mode(&self) -> Mode {
+        self.state.mode
+    }
+
+    /// Puts the instance in the error state (a panic was caught in a call).
+    pub fn set_error_mode(&mut self) {
+        self.state.mode = Mode::Error;
+    }
+
     fn fixed_parameters(&self) -> Vec<Value> {
         M::VARIABLES
             .iter()
-            .zip(&self.values.values)
+            .zip(&self.state.values.values)
             .filter(|(v, _)| {
                 v.causality == Causality::Parameter && v.variability != Variability::Tunable
             })
@@ -115,37 +149,37 @@ impl<M: FmuModel> Instance<M> {
     /// Builds (if the fixed parameters changed) and initializes the model from the current
     /// parameters and inputs.
     fn refresh_initial(&mut self) -> Outcome {
-        if !self.needs_init && self.model.is_some() {
+        if !self.state.needs_init && self.model.is_some() {
             return Ok(());
         }
         let fixed = self.fixed_parameters();
-        match (&mut self.model, &self.built_from) {
-            (Some(model), Some(from)) if *from == fixed => {
-                model.update_parameters(&self.values).map_err(Fail::error)?
-            }
+        match (&mut self.model, &self.state.built_from) {
+            (Some(model), Some(from)) if *from == fixed => model
+                .update_parameters(&self.state.values)
+                .map_err(Fail::error)?,
             _ => {
                 self.model = None;
-                let model = M::build(&self.values, &self.resources).map_err(Fail::error)?;
+                let model = M::build(&self.state.values, &self.resources).map_err(Fail::error)?;
                 self.model = Some(model);
-                self.built_from = Some(fixed);
+                self.state.built_from = Some(fixed);
             }
         }
         let model = self.model.as_mut().expect("built above");
         model
-            .initialize(&mut self.values, self.start_time)
+            .initialize(&mut self.state.values, self.state.start_time)
             .map_err(Fail::error)?;
         self.check_outputs_finite("the initial outputs")?;
-        self.needs_init = false;
+        self.state.needs_init = false;
         Ok(())
     }
 
     fn check_outputs_finite(&self, when: &str) -> Outcome {
-        for (v, x) in M::VARIABLES.iter().zip(&self.values.values) {
+        for (v, x) in M::VARIABLES.iter().zip(&self.state.values.values) {
             if let Value::Real(x) = x {
                 if !x.is_finite() {
                     return Err(Fail::error(format!(
                         "{when}: {} = {x} at t = {} s; the integration diverged",
-                        v.name, self.time
+                        v.name, self.state.time
                     )));
                 }
             }
@@ -166,37 +200,37 @@ impl<M: FmuModel> Instance<M> {
                 )));
             }
         }
-        self.start_time = start;
-        self.stop_time = stop;
-        self.time = start;
-        self.last_successful_time = start;
+        self.state.start_time = start;
+        self.state.stop_time = stop;
+        self.state.time = start;
+        self.state.last_successful_time = start;
         Ok(())
     }
 
     pub fn enter_initialization_mode(&mut self) -> Outcome {
-        self.time = self.start_time;
-        self.needs_init = true;
-        self.mode = Mode::InitializationMode;
+        self.state.time = self.state.start_time;
+        self.state.needs_init = true;
+        self.state.mode = Mode::InitializationMode;
         Ok(())
     }
 
     pub fn exit_initialization_mode(&mut self) -> Outcome {
         if let Err(fail) = self.refresh_initial() {
-            self.mode = Mode::Error;
+            self.state.mode = Mode::Error;
             return Err(fail);
         }
-        self.time = self.start_time;
-        self.last_successful_time = self.time;
-        self.mode = Mode::StepComplete;
+        self.state.time = self.state.start_time;
+        self.state.last_successful_time = self.state.time;
+        self.state.mode = Mode::StepComplete;
         self.logger.log(
             fmi2Status::fmi2OK,
-            &format!("initialized at t = {} s", self.time),
+            &format!("initialized at t = {} s", self.state.time),
         );
         Ok(())
     }
 
     pub fn terminate(&mut self) -> Outcome {
-        self.mode = Mode::Terminated;
+        self.state.mode = Mode::Terminated;
         Ok(())
     }
 
@@ -243,13 +277,13 @@ impl<M: FmuModel> Instance<M> {
         kind: Kind,
         mut write: impl FnMut(usize, &Value),
     ) -> Outcome {
-        if self.mode == Mode::InitializationMode {
+        if self.state.mode == Mode::InitializationMode {
             self.refresh_initial()?;
         }
         Self::resolve(vrs, kind)?;
         for (k, &vr) in vrs.iter().enumerate() {
             let i = Values::index(M::VARIABLES, vr).expect("resolved");
-            write(k, &self.values.values[i]);
+            write(k, &self.state.values.values[i]);
         }
         Ok(())
     }
@@ -280,7 +314,7 @@ impl<M: FmuModel> Instance<M> {
         if v.variability == Variability::Constant {
             return Err(Fail::error(format!("{} is a constant", v.name)));
         }
-        let after_init = matches!(self.mode, Mode::StepComplete);
+        let after_init = matches!(self.state.mode, Mode::StepComplete);
         if after_init
             && v.causality == Causality::Parameter
             && v.variability != Variability::Tunable
@@ -348,27 +382,27 @@ impl<M: FmuModel> Instance<M> {
         for (k, &vr) in vrs.iter().enumerate() {
             let (i, v) = Self::variable(vr)?;
             let value = value_at(k);
-            if v.causality == Causality::Parameter && self.values.values[i] != value {
-                before.get_or_insert_with(|| self.values.clone());
+            if v.causality == Causality::Parameter && self.state.values.values[i] != value {
+                before.get_or_insert_with(|| self.state.values.clone());
                 self.logger.log(
                     fmi2Status::fmi2OK,
-                    &format!("{} := {value:?} at t = {} s", v.name, self.time),
+                    &format!("{} := {value:?} at t = {} s", v.name, self.state.time),
                 );
             }
-            self.values.values[i] = value;
+            self.state.values.values[i] = value;
         }
-        match self.mode {
+        match self.state.mode {
             Mode::StepComplete => {
                 if let Some(before) = before {
                     let model = self.model.as_mut().expect("built in step mode");
-                    if let Err(e) = model.update_parameters(&self.values) {
-                        self.values = before;
-                        let _ = model.update_parameters(&self.values);
+                    if let Err(e) = model.update_parameters(&self.state.values) {
+                        self.state.values = before;
+                        let _ = model.update_parameters(&self.state.values);
                         return Err(Fail::error(e));
                     }
                 }
             }
-            _ => self.needs_init = true,
+            _ => self.state.needs_init = true,
         }
         Ok(())
     }
@@ -379,65 +413,56 @@ impl<M: FmuModel> Instance<M> {
                 "communicationStepSize must be positive and finite, got {h}"
             )));
         }
-        if !t.is_finite() || (t - self.time).abs() > time_tolerance(self.time) {
+        if !t.is_finite() || (t - self.state.time).abs() > time_tolerance(self.state.time) {
             return Err(Fail::error(format!(
                 "currentCommunicationPoint {t} s is not the FMU's time {} s",
-                self.time
+                self.state.time
             )));
         }
-        if let Some(stop) = self.stop_time {
+        if let Some(stop) = self.state.stop_time {
             if t + h > stop + time_tolerance(stop) {
-                self.mode = Mode::StepFailed;
-                self.terminated = true;
-                self.last_successful_time = self.time;
-                self.last_step_status = fmi2Status::fmi2Discard as i32;
+                self.state.mode = Mode::StepFailed;
+                self.state.terminated = true;
+                self.state.last_successful_time = self.state.time;
+                self.state.last_step_status = fmi2Status::fmi2Discard as i32;
                 return Err(Fail::discard(format!(
                     "a step from {t} s by {h} s would pass stopTime {stop} s"
                 )));
             }
         }
         let model = self.model.as_mut().expect("built in step mode");
-        self.previous_outputs.clone_from(&self.values.values);
+        self.previous_outputs.clone_from(&self.state.values.values);
         // Step from the master's clock (within the tolerance above) by exactly its h.
-        if let Err(e) = model.do_step(&mut self.values, t, h) {
-            self.values.values.clone_from(&self.previous_outputs);
-            self.mode = Mode::Error;
+        if let Err(e) = model.do_step(&mut self.state.values, t, h) {
+            self.state.values.values.clone_from(&self.previous_outputs);
+            self.state.mode = Mode::Error;
             return Err(Fail::error(e));
         }
         let end = t + h;
         if let Err(fail) = self.check_outputs_finite(&format!("the step to {end} s")) {
-            self.values.values.clone_from(&self.previous_outputs);
-            self.mode = Mode::Error;
+            self.state.values.values.clone_from(&self.previous_outputs);
+            self.state.mode = Mode::Error;
             return Err(fail);
         }
-        self.time = end;
-        self.last_successful_time = end;
-        self.last_step_status = fmi2Status::fmi2OK as i32;
+        self.state.time = end;
+        self.state.last_successful_time = end;
+        self.state.last_step_status = fmi2Status::fmi2OK as i32;
         Ok(())
     }
 
     pub fn last_successful_time(&self) -> f64 {
-        self.last_successful_time
+        self.state.last_successful_time
     }
     pub fn terminated(&self) -> bool {
-        self.terminated
+        self.state.terminated
     }
     pub fn last_step_status(&self) -> i32 {
-        self.last_step_status
+        self.state.last_step_status
     }
 
     pub fn snapshot(&self) -> Snapshot<M::State> {
         Snapshot {
-            mode: self.mode,
-            time: self.time,
-            start_time: self.start_time,
-            stop_time: self.stop_time,
-            last_successful_time: self.last_successful_time,
-            terminated: self.terminated,
-            last_step_status: self.last_step_status,
-            values: self.values.clone(),
-            needs_init: self.needs_init,
-            built_from: self.built_from.clone(),
+            instance: self.state.clone(),
             model: self.model.as_ref().map(M::state),
         }
     }
@@ -448,11 +473,14 @@ impl<M: FmuModel> Instance<M> {
             .map_err(|e| Fail::error(format!("the FMU state is refused: {e}")))?;
         // Build or check everything first, so that a refused state leaves the instance as it was.
         match &snap.model {
-            Some(state) => {
-                let rebuild = self.model.is_none() || self.built_from != snap.built_from;
+            Some(model_state) => {
+                let rebuild =
+                    self.model.is_none() || self.state.built_from != snap.instance.built_from;
                 let mut fresh = None;
                 if rebuild {
-                    fresh = Some(M::build(&snap.values, &self.resources).map_err(Fail::error)?);
+                    fresh = Some(
+                        M::build(&snap.instance.values, &self.resources).map_err(Fail::error)?,
+                    );
                 }
                 let model = match fresh.as_mut() {
                     Some(m) => m,
@@ -462,48 +490,40 @@ impl<M: FmuModel> Instance<M> {
                         .ok_or_else(|| Fail::error("no model to restore into"))?,
                 };
                 model
-                    .check_state(state)
+                    .check_state(model_state)
                     .map_err(|e| Fail::error(format!("the FMU state is refused: {e}")))?;
-                model.update_parameters(&snap.values).map_err(Fail::error)?;
-                model.restore(state);
+                model
+                    .update_parameters(&snap.instance.values)
+                    .map_err(Fail::error)?;
+                model.restore(model_state);
                 if let Some(m) = fresh {
                     self.model = Some(m);
                 }
             }
             None => self.model = None,
         }
-        self.mode = snap.mode;
-        self.time = snap.time;
-        self.start_time = snap.start_time;
-        self.stop_time = snap.stop_time;
-        self.last_successful_time = snap.last_successful_time;
-        self.terminated = snap.terminated;
-        self.last_step_status = snap.last_step_status;
-        self.values = snap.values.clone();
-        self.needs_init = snap.needs_init;
-        self.built_from = snap.built_from.clone();
+        self.state.clone_from(&snap.instance);
         self.logger.log(
             fmi2Status::fmi2OK,
             &format!(
                 "FMU state restored at t = {} s ({:?})",
-                self.time, self.mode
+                self.state.time, self.state.mode
             ),
         );
         Ok(())
     }
 
-    /// What a snapshot must satisfy whatever its origin (a deserialized state may have been
-    /// edited with its checksum recomputed): one value per variable, of the variable's type;
-    /// a model state exactly in the modes that have a built model.
-    fn check_snapshot(snap: &Snapshot<M::State>) -> Result<(), String> {
-        if snap.values.values.len() != M::VARIABLES.len() {
-            return Err(format!(
-                "it has {} values, this FMU has {} variables",
-                snap.values.values.len(),
-                M::VARIABLES.len()
-            ));
+    /// What a snapshot must satisfy whatever its origin: one value per variable, of the
+    /// variable's type; a model state exactly in the modes that have a built model.
+    fn check_snapshot(snap: &Snapshot<M::State>) -> Result<(), SnapshotError> {
+        let saved = &snap.instance;
+        if saved.values.values.len() != M::VARIABLES.len() {
+            return Err(SnapshotError::ValueCount {
+                found: saved.values.values.len(),
+                expected: M::VARIABLES.len(),
+            });
         }
-        for (v, value) in M::VARIABLES.iter().zip(&snap.values.values) {
+        for (v, value) in M::VARIABLES.iter().zip(&saved.values.values) {
             let fits = matches!(
                 (v.kind, value),
                 (Kind::Real, Value::Real(_))
@@ -512,21 +532,21 @@ impl<M: FmuModel> Instance<M> {
                     | (Kind::String, Value::String(_))
             );
             if !fits {
-                return Err(format!("{} holds a value of another type", v.name));
+                return Err(SnapshotError::ValueType { variable: v.name });
             }
         }
         let needs_model = matches!(
-            snap.mode,
+            saved.mode,
             Mode::StepComplete | Mode::StepInProgress | Mode::StepFailed | Mode::StepCanceled
         );
         if needs_model && snap.model.is_none() {
-            return Err(format!(
-                "its mode is {:?} but it holds no model state",
-                snap.mode
-            ));
+            return Err(SnapshotError::NoModelState { mode: saved.mode });
         }
-        if !snap.time.is_finite() || !snap.start_time.is_finite() {
-            return Err("its time is not a finite number".into());
+        if !saved.time.is_finite() || !saved.start_time.is_finite() {
+            return Err(SnapshotError::TimeNotFinite {
+                time: saved.time,
+                start_time: saved.start_time,
+            });
         }
         Ok(())
     }

@@ -19,4 +19,4 @@ pub mod types;
 pub mod uri;
 pub mod variables;
 
-pub use model::{FmuModel, ResourceDir};
+pub use model::{FmuModel, ResourceDir, ResourceError};

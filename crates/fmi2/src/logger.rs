@@ -14,6 +14,14 @@ pub struct Logger {
     enabled: Vec<bool>,
 }
 
+/// fmi2SetDebugLogging named a category the model description does not declare.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown log category \"{name}\"; the categories are {}", known.join(", "))]
+pub struct UnknownCategory {
+    pub name: String,
+    pub known: &'static [&'static str],
+}
+
 /// The category a message of this status is filed under (names from the FMI 2.0 standard,
 /// section 2.2.4).
 pub fn category_of(status: fmi2Status) -> &'static str {
@@ -75,12 +83,12 @@ impl Logger {
 
     /// fmi2SetDebugLogging: no category names switch all of them; unknown names are rejected
     /// before anything changes.
-    pub fn set_debug_logging(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
+    pub fn set_debug_logging(&mut self, on: bool, names: &[&str]) -> Result<(), UnknownCategory> {
         if let Some(bad) = names.iter().find(|n| !self.categories.contains(n)) {
-            return Err(format!(
-                "unknown log category \"{bad}\"; the categories are {}",
-                self.categories.join(", ")
-            ));
+            return Err(UnknownCategory {
+                name: (*bad).to_owned(),
+                known: self.categories,
+            });
         }
         if names.is_empty() {
             self.enabled.iter_mut().for_each(|e| *e = on);

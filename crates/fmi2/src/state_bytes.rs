@@ -34,56 +34,80 @@ pub fn wrap(guid: &str, payload: &[u8]) -> Vec<u8> {
     out
 }
 
-fn take<'a>(bytes: &mut &'a [u8], n: usize, what: &str) -> Result<&'a [u8], String> {
+/// Why bytes are not a serialized state of this FMU.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum StateBytesError {
+    #[error("serialized FMU state is truncated (in the {part})")]
+    Truncated { part: &'static str },
+    #[error("these bytes are not a serialized PlanetaryGearbox-family FMU state")]
+    NotAState,
+    #[error(
+        "serialized FMU state has format version {found}, this FMU reads version {FORMAT_VERSION}"
+    )]
+    Version { found: u32 },
+    #[error("serialized FMU state belongs to the FMU with GUID {theirs}, this one is {ours}")]
+    OtherFmu { theirs: String, ours: String },
+    #[error(
+        "serialized FMU state: payload length {length} is larger than this machine can address"
+    )]
+    PayloadTooLarge { length: u64 },
+    #[error("serialized FMU state has {extra} bytes after its checksum")]
+    TrailingBytes { extra: usize },
+    #[error("serialized FMU state: checksum mismatch (the bytes were altered)")]
+    Checksum,
+}
+
+fn take<'a>(
+    bytes: &mut &'a [u8],
+    n: usize,
+    part: &'static str,
+) -> Result<&'a [u8], StateBytesError> {
     if bytes.len() < n {
-        return Err(format!("serialized FMU state is truncated (in the {what})"));
+        return Err(StateBytesError::Truncated { part });
     }
     let (head, tail) = bytes.split_at(n);
     *bytes = tail;
     Ok(head)
 }
 
+/// The next `N` bytes as an array (`take` has checked the length).
+fn take_array<const N: usize>(
+    bytes: &mut &[u8],
+    part: &'static str,
+) -> Result<[u8; N], StateBytesError> {
+    Ok(take(bytes, N, part)?
+        .try_into()
+        .expect("take returns N bytes"))
+}
+
 /// Checks the envelope and returns the payload.
-pub fn unwrap<'a>(guid: &str, bytes: &'a [u8]) -> Result<&'a [u8], String> {
+pub fn unwrap<'a>(guid: &str, bytes: &'a [u8]) -> Result<&'a [u8], StateBytesError> {
     let mut rest = bytes;
     if take(&mut rest, 8, "magic")? != MAGIC {
-        return Err("these bytes are not a serialized PlanetaryGearbox-family FMU state".into());
+        return Err(StateBytesError::NotAState);
     }
-    let version = u32::from_le_bytes(take(&mut rest, 4, "version")?.try_into().expect("4 bytes"));
-    if version != FORMAT_VERSION {
-        return Err(format!(
-            "serialized FMU state has format version {version}, this FMU reads version {FORMAT_VERSION}"
-        ));
+    let found = u32::from_le_bytes(take_array(&mut rest, "version")?);
+    if found != FORMAT_VERSION {
+        return Err(StateBytesError::Version { found });
     }
-    let guid_len = u32::from_le_bytes(
-        take(&mut rest, 4, "GUID length")?
-            .try_into()
-            .expect("4 bytes"),
-    );
+    let guid_len = u32::from_le_bytes(take_array(&mut rest, "GUID length")?);
     let their_guid = take(&mut rest, guid_len as usize, "GUID")?;
     if their_guid != guid.as_bytes() {
-        return Err(format!(
-            "serialized FMU state belongs to the FMU with GUID {}, this one is {guid}",
-            String::from_utf8_lossy(their_guid)
-        ));
+        return Err(StateBytesError::OtherFmu {
+            theirs: String::from_utf8_lossy(their_guid).into_owned(),
+            ours: guid.to_owned(),
+        });
     }
-    let len = u64::from_le_bytes(
-        take(&mut rest, 8, "payload length")?
-            .try_into()
-            .expect("8 bytes"),
-    );
-    let len = usize::try_from(len).map_err(|_| "serialized FMU state: payload length too large")?;
+    let length = u64::from_le_bytes(take_array(&mut rest, "payload length")?);
+    let len = usize::try_from(length).map_err(|_| StateBytesError::PayloadTooLarge { length })?;
     let payload = take(&mut rest, len, "payload")?;
-    let sum = u64::from_le_bytes(take(&mut rest, 8, "checksum")?.try_into().expect("8 bytes"));
+    let sum = u64::from_le_bytes(take_array(&mut rest, "checksum")?);
     if !rest.is_empty() {
-        return Err(format!(
-            "serialized FMU state has {} bytes after its checksum",
-            rest.len()
-        ));
+        return Err(StateBytesError::TrailingBytes { extra: rest.len() });
     }
     let covered = bytes.len() - 8;
     if fnv1a(&bytes[..covered]) != sum {
-        return Err("serialized FMU state: checksum mismatch (the bytes were altered)".into());
+        return Err(StateBytesError::Checksum);
     }
     Ok(payload)
 }
@@ -96,10 +120,14 @@ mod tests {
     fn round_trip_and_every_corruption_is_caught() {
         let bytes = wrap("{g}", b"payload");
         assert_eq!(unwrap("{g}", &bytes).unwrap(), b"payload");
-        assert!(unwrap("{other}", &bytes).unwrap_err().contains("GUID"));
-        assert!(unwrap("{g}", &bytes[..bytes.len() - 1])
-            .unwrap_err()
-            .contains("truncated"));
+        assert!(matches!(
+            unwrap("{other}", &bytes),
+            Err(StateBytesError::OtherFmu { theirs, .. }) if theirs == "{g}"
+        ));
+        assert_eq!(
+            unwrap("{g}", &bytes[..bytes.len() - 1]),
+            Err(StateBytesError::Truncated { part: "checksum" })
+        );
         for i in 0..bytes.len() {
             let mut bad = bytes.clone();
             bad[i] ^= 0x10;
@@ -107,6 +135,9 @@ mod tests {
         }
         let mut long = bytes.clone();
         long.push(0);
-        assert!(unwrap("{g}", &long).is_err());
+        assert_eq!(
+            unwrap("{g}", &long),
+            Err(StateBytesError::TrailingBytes { extra: 1 })
+        );
     }
 }

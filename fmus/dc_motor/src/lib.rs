@@ -21,6 +21,17 @@ pub mod description {
 
 use description::{vr, VARIABLES};
 
+/// Why the motor refused a call: the parameter or the step at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MotorError {
+    #[error("control_mode must be 1 or 2, got {0}")]
+    ControlMode(i32),
+    #[error("step {h} s needs more than 1e9 internal steps of at most {h_max} s")]
+    TooManySubsteps { h: f64, h_max: f64 },
+    #[error("the motor state is not finite after the step to {h} s")]
+    NotFinite { h: f64 },
+}
+
 /// Where the armature voltage comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Control {
@@ -81,11 +92,11 @@ pub struct DcMotor {
 }
 
 impl MotorParameters {
-    fn from_values(values: &Values) -> Result<Self, String> {
+    fn from_values(values: &Values) -> Result<Self, MotorError> {
         let control = match values.integer(VARIABLES, vr::CONTROL_MODE) {
             1 => Control::Voltage,
             2 => Control::Speed,
-            other => return Err(format!("control_mode must be 1 or 2, got {other}")),
+            other => return Err(MotorError::ControlMode(other)),
         };
         let r = |v| values.real(VARIABLES, v);
         Ok(MotorParameters {
@@ -184,10 +195,13 @@ impl DcMotor {
     }
 
     /// Advances by `h` with the inputs held (classical RK4 in equal substeps of at most h_max).
-    pub fn advance(&mut self, u: &MotorInputs, h: f64) -> Result<(), String> {
+    pub fn advance(&mut self, u: &MotorInputs, h: f64) -> Result<(), MotorError> {
         let subs = (h / self.h_max).ceil().max(1.0);
         if subs > 1e9 {
-            return Err(format!("step {h} s needs more than 1e9 internal steps"));
+            return Err(MotorError::TooManySubsteps {
+                h,
+                h_max: self.h_max,
+            });
         }
         let dt = h / subs;
         let axpy = |s: &MotorState, k: &MotorState, a: f64| MotorState {
@@ -216,9 +230,7 @@ impl DcMotor {
             .iter()
             .all(|x| x.is_finite())
         {
-            return Err(format!(
-                "the motor state is not finite after the step to {h} s"
-            ));
+            return Err(MotorError::NotFinite { h });
         }
         self.state = s;
         Ok(())
@@ -257,12 +269,13 @@ impl FmuModel for DcMotor {
     const VARIABLES: &'static [Variable] = description::VARIABLES;
     const LOG_CATEGORIES: &'static [&'static str] = description::LOG_CATEGORIES;
     type State = MotorState;
+    type Error = MotorError;
 
-    fn build(values: &Values, _resources: &ResourceDir) -> Result<Self, String> {
+    fn build(values: &Values, _resources: &ResourceDir) -> Result<Self, MotorError> {
         Ok(DcMotor::new(MotorParameters::from_values(values)?))
     }
 
-    fn update_parameters(&mut self, values: &Values) -> Result<(), String> {
+    fn update_parameters(&mut self, values: &Values) -> Result<(), MotorError> {
         // The controller gains are tunable; the internal step follows them.
         *self = DcMotor {
             state: self.state,
@@ -271,7 +284,7 @@ impl FmuModel for DcMotor {
         Ok(())
     }
 
-    fn initialize(&mut self, values: &mut Values, _start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, values: &mut Values, _start_time: f64) -> Result<(), MotorError> {
         let u = inputs(values);
         self.start(
             values.real(VARIABLES, vr::INITIAL_SPEED),
@@ -282,7 +295,7 @@ impl FmuModel for DcMotor {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, _time: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut Values, _time: f64, h: f64) -> Result<(), MotorError> {
         let u = inputs(values);
         self.advance(&u, h)?;
         self.write_outputs(&u, values);

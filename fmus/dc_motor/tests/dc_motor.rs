@@ -130,5 +130,6 @@ fn motor_rejects_an_unknown_control_mode() {
     let v = Values::start_with(DcMotor::VARIABLES, &[(vr::CONTROL_MODE, Value::Integer(0))])
         .expect("value references of the motor");
     let err = DcMotor::build(&v, &Ok(None)).expect_err("refused");
-    assert!(err.contains("control_mode"), "{err}");
+    assert_eq!(err, dc_motor::MotorError::ControlMode(0));
+    assert!(err.to_string().contains("control_mode"), "{err}");
 }

@@ -15,6 +15,13 @@ pub mod description {
 
 use description::{vr, VARIABLES};
 
+/// Why the brake refused to build: the parameter at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BrakeError {
+    #[error("characteristic must be 1 or 2, got {0}")]
+    Characteristic(i32),
+}
+
 /// How the torque depends on the speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Characteristic {
@@ -64,8 +71,9 @@ impl FmuModel for MagneticBrake {
     const VARIABLES: &'static [Variable] = description::VARIABLES;
     const LOG_CATEGORIES: &'static [&'static str] = description::LOG_CATEGORIES;
     type State = ();
+    type Error = BrakeError;
 
-    fn build(values: &Values, _resources: &ResourceDir) -> Result<Self, String> {
+    fn build(values: &Values, _resources: &ResourceDir) -> Result<Self, BrakeError> {
         // min/max of every parameter are checked by the FMI layer before build; these are the
         // relations between them.
         let characteristic = match values.integer(VARIABLES, vr::CHARACTERISTIC) {
@@ -75,7 +83,7 @@ impl FmuModel for MagneticBrake {
             2 => Characteristic::Constant {
                 smoothing_speed: values.real(VARIABLES, vr::SMOOTHING_SPEED),
             },
-            other => return Err(format!("characteristic must be 1 or 2, got {other}")),
+            other => return Err(BrakeError::Characteristic(other)),
         };
         Ok(MagneticBrake {
             critical_torque: values.real(VARIABLES, vr::CRITICAL_TORQUE),
@@ -83,17 +91,17 @@ impl FmuModel for MagneticBrake {
         })
     }
 
-    fn update_parameters(&mut self, _values: &Values) -> Result<(), String> {
+    fn update_parameters(&mut self, _values: &Values) -> Result<(), BrakeError> {
         // Every parameter is fixed.
         Ok(())
     }
 
-    fn initialize(&mut self, values: &mut Values, _start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, values: &mut Values, _start_time: f64) -> Result<(), BrakeError> {
         self.write_outputs(values);
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, _time: f64, _h: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut Values, _time: f64, _h: f64) -> Result<(), BrakeError> {
         // Static: the torque at the inputs held over the step (direct feedthrough, declared in
         // the model description's ModelStructure).
         self.write_outputs(values);

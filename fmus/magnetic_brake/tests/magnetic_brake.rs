@@ -84,5 +84,6 @@ fn brake_rejects_an_unknown_characteristic() {
     )
     .expect("value references of the brake");
     let err = MagneticBrake::build(&v, &Ok(None)).expect_err("refused");
-    assert!(err.contains("characteristic"), "{err}");
+    assert_eq!(err, magnetic_brake::BrakeError::Characteristic(3));
+    assert!(err.to_string().contains("characteristic"), "{err}");
 }

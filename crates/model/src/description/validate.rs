@@ -39,24 +39,27 @@ fn optional_positive(field: &str, value: Option<f64>) -> Check {
 pub(super) fn file(path: &Path) -> Result<GearboxDescription, DescriptionError> {
     // Refuse what is not a plain, reasonably small file before reading it all.
     const MAX_BYTES: u64 = 1 << 20;
-    let meta = std::fs::metadata(path)
-        .map_err(|e| DescriptionError::new("file", format!("cannot be read: {e}")).in_file(path))?;
+    let file = || path.to_owned();
+    let meta = std::fs::metadata(path).map_err(|e| DescriptionError::unreadable(path, e))?;
     if meta.is_dir() {
-        return Err(DescriptionError::new("file", "is a directory, not a TOML file").in_file(path));
+        return Err(DescriptionError::NotAFile {
+            file: file(),
+            found: "a directory",
+        });
     }
     // A device or a FIFO reports length 0 and would be read without end (/dev/zero) or block.
     if !meta.is_file() {
-        return Err(DescriptionError::new("file", "is not a regular file").in_file(path));
+        return Err(DescriptionError::NotAFile {
+            file: file(),
+            found: "a device, FIFO or socket",
+        });
     }
+    let too_large = || DescriptionError::TooLarge {
+        file: file(),
+        limit: MAX_BYTES,
+    };
     if meta.len() > MAX_BYTES {
-        return Err(DescriptionError::new(
-            "file",
-            format!(
-                "is {} bytes; a gearbox description is at most {MAX_BYTES}",
-                meta.len()
-            ),
-        )
-        .in_file(path));
+        return Err(too_large());
     }
     // Read at most one byte past the limit, in case the file grew since the metadata was read.
     let mut bytes = Vec::new();
@@ -64,16 +67,11 @@ pub(super) fn file(path: &Path) -> Result<GearboxDescription, DescriptionError> 
         .and_then(|f| {
             std::io::Read::read_to_end(&mut std::io::Read::take(f, MAX_BYTES + 1), &mut bytes)
         })
-        .map_err(|e| DescriptionError::new("file", format!("cannot be read: {e}")).in_file(path))?;
+        .map_err(|e| DescriptionError::unreadable(path, e))?;
     if bytes.len() as u64 > MAX_BYTES {
-        return Err(DescriptionError::new(
-            "file",
-            format!("is larger than {MAX_BYTES} bytes; a gearbox description is at most that"),
-        )
-        .in_file(path));
+        return Err(too_large());
     }
-    let text = String::from_utf8(bytes)
-        .map_err(|_| DescriptionError::new("file", "is not UTF-8 text").in_file(path))?;
+    let text = String::from_utf8(bytes).map_err(|_| DescriptionError::NotUtf8 { file: file() })?;
     GearboxDescription::from_toml_str(&text).map_err(|e| e.in_file(path))
 }
 

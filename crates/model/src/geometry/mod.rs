@@ -1,7 +1,7 @@
 //! Involute geometry of one planetary stage: radii, operating pressure angles, contact ratios,
 //! planet positions and mesh phasing (Parker & Lin 2004).
 //!
-//! API contract (used by `stiffness` and `dynamics`); the owner of this module may add fields.
+//! Used by `stiffness` and `dynamics`.
 //!
 //! Defaults: base radii r_b = r cos(alpha_0) and the standard centre distance r_s + r_p; the
 //! operating pressure angles then follow from cos(alpha') = (r_bs + r_bp) / c (sun mesh) and
@@ -70,12 +70,13 @@ pub fn stage_geometry(
     desc: &GearboxDescription,
     index: usize,
 ) -> Result<StageGeometry, DescriptionError> {
-    let s = desc.stages.get(index).ok_or_else(|| {
-        DescriptionError::new(
-            "stage",
-            format!("there is no stage {index} ({} stages)", desc.stages.len()),
-        )
-    })?;
+    let s = desc
+        .stages
+        .get(index)
+        .ok_or(DescriptionError::NoSuchStage {
+            index,
+            stages: desc.stages.len(),
+        })?;
     let at = |name: &str| format!("stage[{index}].{name}");
     let lumped = &s.lumped;
     let alpha0 = s.pressure_angle_deg.to_radians();
@@ -107,8 +108,8 @@ pub fn stage_geometry(
         s.bores.ring_outer,
         true,
     );
-    // Which field is to blame for a circle: the override when there is one, else the tooth
-    // height (addendum coefficient).
+    // Which field is to blame for a circle or a path of contact: the override when there is
+    // one, else the tooth height (addendum coefficient).
     let blame = |over: Option<f64>, name: &str| {
         if over.is_some() {
             at(&format!("lumped.{name}"))
@@ -201,16 +202,9 @@ pub fn stage_geometry(
         ring_pressure_angle,
         base_pitch,
     );
-    let blame_path = |over: Option<f64>, name: &str| {
-        if over.is_some() {
-            at(&format!("lumped.{name}"))
-        } else {
-            at("addendum_coefficient")
-        }
-    };
     check_paths(
-        &blame_path(lumped.sun_pressure_angle_deg, "sun_pressure_angle_deg"),
-        &blame_path(lumped.ring_pressure_angle_deg, "ring_pressure_angle_deg"),
+        &blame(lumped.sun_pressure_angle_deg, "sun_pressure_angle_deg"),
+        &blame(lumped.ring_pressure_angle_deg, "ring_pressure_angle_deg"),
         &sun_path,
         &ring_path,
     )?;

@@ -43,9 +43,10 @@ use crate::description::CrackLevel;
 /// Number of points sampled along the crack path for the section rule.
 const PATH_SAMPLES: usize = 24;
 
-/// The parabolic crack path of one tooth.
+/// The parabolic crack path of one tooth, in the tooth's coordinates: the curve that the
+/// description's `CrackPath` (its two angles) and the root half thickness give.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CrackPath {
+pub struct CrackParabola {
     pub p: (f64, f64),
     pub t: (f64, f64),
     pub a: (f64, f64),
@@ -55,7 +56,7 @@ pub struct CrackPath {
     pub max_depth: f64,
 }
 
-impl CrackPath {
+impl CrackParabola {
     /// `h_root`: half thickness of the root section; angles in rad.
     pub fn new(h_root: f64, beta: f64, nu: f64) -> Self {
         let pq = h_root / nu.sin();
@@ -63,7 +64,7 @@ impl CrackPath {
         let v_q = pq * (nu - beta).cos();
         let w_q = pq * (nu - beta).sin();
         let k = w_q / (v_q * v_q);
-        let mut path = CrackPath {
+        let mut path = CrackParabola {
             p,
             t: (beta.cos(), beta.sin()),
             a: (-beta.sin(), beta.cos()),

@@ -23,7 +23,7 @@
 //! mesh cycle equals the given value; the shape is kept.
 
 use super::cantilever::{Healthy, Load};
-use super::crack::{depth_at, CrackPath};
+use super::crack::{depth_at, CrackParabola};
 use super::foundation::{ring_rim_ratio, FoundationFit};
 use super::hertz::hertz_compliance;
 use super::internal::InternalTooth;
@@ -150,7 +150,7 @@ impl<'a> Stage<'a> {
     }
 
     /// Per-unit-width compliance of the sun tooth with a crack of length `q` (0: healthy).
-    fn sun_side(&self, sigmas: &[f64], q: f64, path: &CrackPath) -> Vec<f64> {
+    fn sun_side(&self, sigmas: &[f64], q: f64, path: &CrackParabola) -> Vec<f64> {
         let mesh = &self.geometry.sun_path;
         let (params, loads) = contact_points(&self.sun, |s| mesh.other_roll(s), sigmas);
         if q <= 0.0 {
@@ -177,7 +177,7 @@ impl<'a> Stage<'a> {
         }
     }
 
-    fn sun_planet(&self, sigmas: &[f64], path: &CrackPath) -> (Vec<f64>, Vec<f64>) {
+    fn sun_planet(&self, sigmas: &[f64], path: &CrackParabola) -> (Vec<f64>, Vec<f64>) {
         let planet = self.sun_mesh_planet_side(sigmas);
         let sun = self.sun_side(sigmas, 0.0, path);
         (planet, sun)
@@ -217,7 +217,7 @@ impl<'a> Stage<'a> {
         planet: &[f64],
         healthy_sun: &[f64],
         crack: &CrackLevel,
-        path: &CrackPath,
+        path: &CrackParabola,
         slices: usize,
     ) -> Vec<f64> {
         let dz = self.width / slices as f64;
@@ -241,8 +241,8 @@ impl<'a> Stage<'a> {
     }
 }
 
-fn crack_path(desc: &GearboxDescription, sun: &ExternalTooth) -> CrackPath {
-    CrackPath::new(
+fn crack_path(desc: &GearboxDescription, sun: &ExternalTooth) -> CrackParabola {
+    CrackParabola::new(
         sun.h_root,
         desc.crack.beta_deg.to_radians(),
         desc.crack.nu_deg.to_radians(),
@@ -348,12 +348,13 @@ fn check(
     index: usize,
     crack: &CrackLevel,
 ) -> Result<(), DescriptionError> {
-    let stage = desc.stages.get(index).ok_or_else(|| {
-        DescriptionError::new(
-            "stage",
-            format!("there is no stage {index} ({} stages)", desc.stages.len()),
-        )
-    })?;
+    let stage = desc
+        .stages
+        .get(index)
+        .ok_or(DescriptionError::NoSuchStage {
+            index,
+            stages: desc.stages.len(),
+        })?;
     crack.validate(stage.face_width)
 }
 
