@@ -263,6 +263,14 @@ impl GearboxDescription {
         toml::to_string_pretty(self).expect("a gearbox description always serializes")
     }
 
+    /// Stage `index`, or an error naming the index and the number of stages.
+    pub fn stage(&self, index: usize) -> Result<&Stage, DescriptionError> {
+        self.stages.get(index).ok_or(DescriptionError::NoSuchStage {
+            index,
+            stages: self.stages.len(),
+        })
+    }
+
     /// Checks every rule; the first broken one is returned with its field path.
     pub fn validate(&self) -> Result<(), DescriptionError> {
         validate::description(self)

@@ -70,13 +70,7 @@ pub fn stage_geometry(
     desc: &GearboxDescription,
     index: usize,
 ) -> Result<StageGeometry, DescriptionError> {
-    let s = desc
-        .stages
-        .get(index)
-        .ok_or(DescriptionError::NoSuchStage {
-            index,
-            stages: desc.stages.len(),
-        })?;
+    let s = desc.stage(index)?;
     let at = |name: &str| format!("stage[{index}].{name}");
     let lumped = &s.lumped;
     let alpha0 = s.pressure_angle_deg.to_radians();

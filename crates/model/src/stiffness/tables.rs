@@ -348,13 +348,7 @@ fn check(
     index: usize,
     crack: &CrackLevel,
 ) -> Result<(), DescriptionError> {
-    let stage = desc
-        .stages
-        .get(index)
-        .ok_or(DescriptionError::NoSuchStage {
-            index,
-            stages: desc.stages.len(),
-        })?;
+    let stage = desc.stage(index)?;
     crack.validate(stage.face_width)
 }
 
