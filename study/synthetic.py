@@ -8,13 +8,14 @@ stage-2 mesh harmonics 100x smaller, and a small deterministic noise floor.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from study.cases import Case
 from study.gearbox import Gearbox, StageTeeth
-from study.runner import CARRIER_OUTPUTS, SHAFT_OUTPUTS, CaseFailed, RunSettings
+from study.runner import CARRIER_OUTPUTS, SHAFT_OUTPUTS, CaseFailed, ExtractedFmu, RunSettings
 
 PAPER_TEETH = Gearbox(
     name="synthetic",
@@ -36,8 +37,10 @@ def crack_severity(case: Case) -> float:
 class SyntheticRunner:
     fail_labels: tuple[str, ...] = ()  # cases that raise, to test failure handling
     crack_gain: float = 1.0  # 0: the crack leaves no trace (the claims must then fail)
+    delay_s: float = 0.0  # seconds each run takes at least (to interrupt a sweep part-way)
+    log: str | None = None  # file to which each finished run appends its case_id
 
-    def __call__(self, case: Case, settings: RunSettings, payload: bytes | None) -> dict:
+    def __call__(self, case: Case, settings: RunSettings, fmu: ExtractedFmu | None) -> dict:
         if case.label in self.fail_labels:
             raise CaseFailed(f"synthetic failure of {case.label}")
         f = PAPER_TEETH.characteristic(settings.input_speed / (2 * np.pi))
@@ -68,4 +71,9 @@ class SyntheticRunner:
         }
         for name in SHAFT_OUTPUTS:
             out[name] = np.full(n, speeds[name])
+        if self.delay_s:
+            time.sleep(self.delay_s)
+        if self.log is not None:
+            with open(self.log, "a") as f:
+                f.write(case.case_id + "\n")
         return out

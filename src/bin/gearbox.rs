@@ -211,6 +211,7 @@ fn simulate(a: &SimulateArgs) -> Result<(), CliError> {
             DriveArg::Speed => Drive::Speed,
             DriveArg::Torque => Drive::Torque,
         },
+        ..ModelOptions::default()
     };
     let mut model = Model::new(&desc, options, crack)?;
     let load_torque = finite("load-torque", a.load_torque)?;
@@ -222,6 +223,8 @@ fn simulate(a: &SimulateArgs) -> Result<(), CliError> {
         input_speed: rpm_to_rad_s(finite("input-speed", a.input_speed)?),
         input_torque,
         load_torque,
+        input_torque_slope: 0.0,
+        load_torque_slope: 0.0,
     };
     let samples = (duration * rate).round() as u64;
     if samples == 0 {
@@ -337,6 +340,7 @@ fn modes(a: &ModesArgs) -> Result<(), CliError> {
             Fidelity::Flexible
         },
         drive: Drive::Speed,
+        ..ModelOptions::default()
     };
     let model = Model::new(&desc, options, CrackLevel::HEALTHY)?;
     let speed = rpm_to_rad_s(finite("speed", a.speed)?);
