@@ -174,7 +174,11 @@ fn bad_toml_names_the_field_or_the_file() {
     let missing = dir.join("no-such-gearbox-file.toml");
     let e = GearboxDescription::from_file(&missing).unwrap_err();
     assert_eq!(e.file(), Some(missing.as_path()));
-    assert!(matches!(e, DescriptionError::Unreadable { .. }), "{e:?}");
+    assert!(
+        matches!(&e, DescriptionError::Unreadable { source, .. }
+            if source.io().kind() == std::io::ErrorKind::NotFound),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("no-such-gearbox-file.toml"), "{e}");
 }
 
@@ -214,4 +218,22 @@ fn a_device_is_refused_without_reading_it() {
     let e = GearboxDescription::from_file(std::path::Path::new("/dev/zero")).unwrap_err();
     assert!(matches!(e, DescriptionError::NotAFile { .. }), "{e:?}");
     assert!(e.to_string().contains("not a regular file"), "{e}");
+}
+
+#[test]
+fn a_file_over_one_mebibyte_is_refused_with_its_size() {
+    let path = std::env::temp_dir().join(format!("gearbox-too-large-{}.toml", std::process::id()));
+    let size = (1 << 20) + 1;
+    std::fs::write(&path, vec![b'#'; size]).unwrap();
+    let e = GearboxDescription::from_file(&path).unwrap_err();
+    std::fs::remove_file(&path).ok();
+    assert_eq!(
+        e,
+        DescriptionError::TooLarge {
+            file: path.clone(),
+            size: size as u64,
+            limit: 1 << 20
+        }
+    );
+    assert!(e.to_string().contains("gearbox-too-large"), "{e}");
 }

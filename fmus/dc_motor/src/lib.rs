@@ -28,8 +28,12 @@ pub enum MotorError {
     ControlMode(i32),
     #[error("step {h} s needs more than 1e9 internal steps of at most {h_max} s")]
     TooManySubsteps { h: f64, h_max: f64 },
-    #[error("the motor state is not finite after the step to {h} s")]
-    NotFinite { h: f64 },
+    #[error(
+        "the motor state is not finite after a step of {h} s (current {} A, speed {} rad/s, \
+         twist {} rad, integral {} V): check the parameters and the shaft_speed input",
+        state.current, state.speed, state.twist, state.integral
+    )]
+    NotFinite { h: f64, state: MotorState },
 }
 
 /// Where the armature voltage comes from.
@@ -230,7 +234,7 @@ impl DcMotor {
             .iter()
             .all(|x| x.is_finite())
         {
-            return Err(MotorError::NotFinite { h });
+            return Err(MotorError::NotFinite { h, state: s });
         }
         self.state = s;
         Ok(())

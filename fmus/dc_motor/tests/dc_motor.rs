@@ -133,3 +133,22 @@ fn motor_rejects_an_unknown_control_mode() {
     assert_eq!(err, dc_motor::MotorError::ControlMode(0));
     assert!(err.to_string().contains("control_mode"), "{err}");
 }
+
+#[test]
+fn a_step_that_overflows_is_refused_and_keeps_the_state() {
+    // A shaft speed near f64::MAX makes the coupling twist overflow to infinity in one RK4 stage:
+    // the step is refused, names its size, and the motor keeps the state from before it.
+    use dc_motor::description::{vr, VARIABLES};
+    let (mut m, mut v) = motor(&[]);
+    m.initialize(&mut v, 0.0).expect("initializes");
+    let before = m.state();
+    v.set_real(VARIABLES, vr::SHAFT_SPEED, f64::MAX);
+    let h = 1.0 / 10240.0;
+    let err = m.do_step(&mut v, 0.0, h).expect_err("refused");
+    assert!(
+        matches!(err, dc_motor::MotorError::NotFinite { h: step, .. } if step == h),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("not finite"), "{err}");
+    assert_eq!(m.state(), before);
+}

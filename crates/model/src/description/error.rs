@@ -34,8 +34,13 @@ pub enum DescriptionError {
     #[error("{}: is {found}, not a regular file", file.display())]
     NotAFile { file: PathBuf, found: &'static str },
     /// The file is larger than a gearbox description can be.
-    #[error("{}: is larger than {limit} bytes; a gearbox description is at most that", file.display())]
-    TooLarge { file: PathBuf, limit: u64 },
+    #[error("{}: is at least {size} bytes; a gearbox description is at most {limit}", file.display())]
+    TooLarge {
+        file: PathBuf,
+        /// The size the metadata reported, or what was read before the reading stopped.
+        size: u64,
+        limit: u64,
+    },
     #[error("{}: is not UTF-8 text", file.display())]
     NotUtf8 { file: PathBuf },
     /// A syntax error or a broken rule in the text of a file.
@@ -52,6 +57,13 @@ pub enum DescriptionError {
 #[derive(Debug, Clone, thiserror::Error)]
 #[error("{0}")]
 pub struct IoError(Arc<std::io::Error>);
+
+impl IoError {
+    /// The operating system's error.
+    pub fn io(&self) -> &std::io::Error {
+        &self.0
+    }
+}
 
 impl PartialEq for IoError {
     fn eq(&self, other: &Self) -> bool {

@@ -10,7 +10,7 @@ mod default;
 mod error;
 mod validate;
 
-pub use error::DescriptionError;
+pub use error::{DescriptionError, IoError};
 
 use serde::{Deserialize, Serialize};
 use std::path::Path;

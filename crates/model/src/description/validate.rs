@@ -54,12 +54,13 @@ pub(super) fn file(path: &Path) -> Result<GearboxDescription, DescriptionError> 
             found: "a device, FIFO or socket",
         });
     }
-    let too_large = || DescriptionError::TooLarge {
+    let too_large = |size| DescriptionError::TooLarge {
         file: file(),
+        size,
         limit: MAX_BYTES,
     };
     if meta.len() > MAX_BYTES {
-        return Err(too_large());
+        return Err(too_large(meta.len()));
     }
     // Read at most one byte past the limit, in case the file grew since the metadata was read.
     let mut bytes = Vec::new();
@@ -69,7 +70,7 @@ pub(super) fn file(path: &Path) -> Result<GearboxDescription, DescriptionError> 
         })
         .map_err(|e| DescriptionError::unreadable(path, e))?;
     if bytes.len() as u64 > MAX_BYTES {
-        return Err(too_large());
+        return Err(too_large(bytes.len() as u64));
     }
     let text = String::from_utf8(bytes).map_err(|_| DescriptionError::NotUtf8 { file: file() })?;
     GearboxDescription::from_toml_str(&text).map_err(|e| e.in_file(path))
