@@ -150,8 +150,8 @@ fn an_unstable_step_is_reported_as_divergence() {
         }
     }
     match result {
-        Err(StepError::Diverged { time, what }) => {
-            println!("diverged at {time} s: {what}");
+        Err(StepError::Diverged { time, cause }) => {
+            println!("diverged at {time} s: {cause}");
             assert!(time > 0.0);
             // The state is left as it was before the failed step.
             assert_eq!(s, last_good);
@@ -183,14 +183,17 @@ fn bad_steps_are_refused() {
     for h in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
         assert!(matches!(
             m.advance(&mut s, &inputs(), h, &mut out),
-            Err(StepError::BadStep(_))
+            Err(StepError::BadStep { .. })
         ));
     }
     let mut short = s.clone();
     short.q.pop();
     assert!(matches!(
         m.advance(&mut short, &inputs(), STEP, &mut out),
-        Err(StepError::BadStep(_))
+        Err(StepError::StateSize {
+            got: _,
+            expected: _
+        })
     ));
 }
 

@@ -8,6 +8,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod cholesky;
 pub mod description;
 pub mod dynamics;
 pub mod geometry;

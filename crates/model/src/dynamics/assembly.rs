@@ -4,13 +4,13 @@
 //! of the paper becomes r (theta - theta_c) for the gears of a stage).
 
 use super::bodies::StageBodies;
-use super::layout::Layout;
+use super::interface::{Drive, ModelOptions};
+use super::layout::{Body, Layout, Motion, SpringName};
 use super::meshes::Mesh;
 use super::springs::Springs;
-use super::{Drive, Fidelity, ModelOptions};
-use crate::description::{GearboxDescription, Stage};
+use crate::description::{FlexibleBodies, GearboxDescription, Stage};
 use crate::geometry::StageGeometry;
-use crate::stiffness::StageTables;
+use crate::stiffness::{Fidelity, StageTables};
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
 
@@ -95,36 +95,48 @@ pub fn default_carrier_pin(desc: &GearboxDescription, stage: &Stage) -> f64 {
     3.0 * desc.material.youngs_modulus * i / l.powi(3)
 }
 
-impl Assembly {
-    pub fn new(
-        desc: &GearboxDescription,
-        options: ModelOptions,
-        geometry: &[StageGeometry],
-        tables: &[StageTables],
-    ) -> Self {
-        let layout = Layout::new(desc.stages.iter().map(|s| s.planets as usize));
-        let bodies: Vec<StageBodies> = desc
-            .stages
-            .iter()
-            .zip(geometry)
-            .map(|(s, g)| StageBodies::new(desc, s, g))
-            .collect();
-        let n = layout.len;
-        let flexible = |i: usize| {
-            if options.fidelity == Fidelity::Flexible {
-                desc.stages[i].flexible.as_ref()
-            } else {
-                None
-            }
-        };
+/// 2 zeta sqrt(k m): the damping coefficient of a spring `k` on an equivalent mass `m` at the
+/// damping ratio `zeta`.
+fn critical_damping(zeta: f64, k: f64, m: f64) -> f64 {
+    2.0 * zeta * (k * m).sqrt()
+}
 
-        // Mass matrix: T = 1/2 m [(zeta' - w eta)^2 + (eta' + w (r_c + zeta))^2] for a planet
-        // gives M[theta_c, eta] = m r_c and M[theta_c, theta_c] += m r_c^2 (docs/dynamics.md).
-        let mut mass = DMatrix::<f64>::zeros(n, n);
-        let drive_inertia = match options.drive {
+/// What the assembly steps share: the description and options, the coordinates and bodies.
+struct Parts<'a> {
+    desc: &'a GearboxDescription,
+    options: ModelOptions,
+    geometry: &'a [StageGeometry],
+    layout: Layout,
+    bodies: Vec<StageBodies>,
+}
+
+impl Parts<'_> {
+    /// The flexible-body data of stage `i`, when the model is flexible and the stage has any.
+    fn flexible(&self, i: usize) -> Option<&FlexibleBodies> {
+        if self.options.fidelity == Fidelity::Flexible {
+            self.desc.stages[i].flexible.as_ref()
+        } else {
+            None
+        }
+    }
+
+    /// The drive rotor's inertia: infinite when the drive prescribes its speed.
+    fn drive_inertia(&self) -> f64 {
+        match self.options.drive {
             Drive::Speed => f64::INFINITY,
-            Drive::Torque => desc.shafts.drive_inertia,
-        };
+            Drive::Torque => self.desc.shafts.drive_inertia,
+        }
+    }
+
+    /// The constant mass matrix and each stage's rotating-frame bodies. The kinetic energy
+    /// T = 1/2 m [(zeta' - w eta)^2 + (eta' + w (r_c + zeta))^2] of a planet gives
+    /// M[theta_c, eta] = m r_c and M[theta_c, theta_c] += m r_c^2 (docs/dynamics.md). A
+    /// prescribed drive gets a unit entry (its row is removed from the dynamics).
+    fn mass_matrix(&self) -> (DMatrix<f64>, Vec<StageFrame>) {
+        let (layout, desc) = (&self.layout, self.desc);
+        let n = layout.len;
+        let mut mass = DMatrix::<f64>::zeros(n, n);
+        let drive_inertia = self.drive_inertia();
         mass[(layout.drive, layout.drive)] = if drive_inertia.is_finite() {
             drive_inertia
         } else {
@@ -132,7 +144,7 @@ impl Assembly {
         };
         mass[(layout.load, layout.load)] = desc.shafts.load_inertia;
         let mut frames = Vec::new();
-        for (st, b) in layout.stages.iter().zip(&bodies) {
+        for (st, b) in layout.stages.iter().zip(&self.bodies) {
             let [sx, sy, st_] = st.sun();
             let [rx, ry, rt] = st.ring();
             let [cx, cy, ct] = st.carrier();
@@ -149,25 +161,16 @@ impl Assembly {
             ] {
                 mass[(i, i)] = m;
             }
+            let central = |x, y, mass| Rotating {
+                x,
+                y,
+                mass,
+                radius: 0.0,
+            };
             let mut rot = vec![
-                Rotating {
-                    x: sx,
-                    y: sy,
-                    mass: b.sun_mass,
-                    radius: 0.0,
-                },
-                Rotating {
-                    x: rx,
-                    y: ry,
-                    mass: b.ring_mass,
-                    radius: 0.0,
-                },
-                Rotating {
-                    x: cx,
-                    y: cy,
-                    mass: b.carrier_mass,
-                    radius: 0.0,
-                },
+                central(sx, sy, b.sun_mass),
+                central(rx, ry, b.ring_mass),
+                central(cx, cy, b.carrier_mass),
             ];
             for p in 0..st.planets {
                 let [z, e, t] = st.planet(p);
@@ -190,23 +193,30 @@ impl Assembly {
                 bodies: rot,
             });
         }
+        (mass, frames)
+    }
 
-        let zb = desc.damping.bearing_ratio;
+    /// The mesh springs, first and in the output order: per stage, the sun-planet meshes then
+    /// the ring-planet meshes, each damped at the mesh ratio on its equivalent mass along the
+    /// line of action (torsional inertias over base radius^2).
+    fn add_meshes(&self, springs: &mut Springs, tables: &[StageTables]) -> Vec<Mesh> {
+        let desc = self.desc;
         let zm = desc.damping.mesh_ratio;
-        let zsh = desc.shafts.damping_ratio;
-        let crit = |zeta: f64, k: f64, m: f64| 2.0 * zeta * (k * m).sqrt();
-        let mut springs = Springs::new();
         let mut meshes = Vec::new();
-
-        // Meshes first, in the output order: per stage, sun-planet then ring-planet.
-        for (si, ((st, b), g)) in layout.stages.iter().zip(&bodies).zip(geometry).enumerate() {
+        for (si, ((st, b), g)) in self
+            .layout
+            .stages
+            .iter()
+            .zip(&self.bodies)
+            .zip(self.geometry)
+            .enumerate()
+        {
             let stage = &desc.stages[si];
             let [sx, sy, sth] = st.sun();
             let [rx, ry, rth] = st.ring();
             let ct = st.carrier()[2];
             let (as_, ar) = (b.sun_pressure_angle, b.ring_pressure_angle);
             let (rs, rp, rr) = (b.sun_base_radius, b.planet_base_radius, b.ring_base_radius);
-            // Equivalent masses along the line of action (torsional inertias over base radius^2).
             let me_s = 1.0 / (rs * rs / b.sun_inertia + rp * rp / b.planet_inertia);
             let me_r = 1.0 / (rr * rr / b.ring_inertia + rp * rp / b.planet_inertia);
             for p in 0..st.planets {
@@ -222,7 +232,12 @@ impl Assembly {
                     (e, -as_.cos()),
                     (t, rp),
                 ];
-                let spring = springs.push(&grad, 0.0, 0.0);
+                let name = SpringName::Mesh {
+                    stage: si,
+                    planet: p,
+                    ring: false,
+                };
+                let spring = springs.push(name, &grad, 0.0, 0.0);
                 let mut mesh = Mesh::sun(si, spring, sth, ct, stage.sun_teeth, psi);
                 if si == desc.crack.stage {
                     mesh.cracked_tooth =
@@ -230,7 +245,7 @@ impl Assembly {
                 }
                 mesh.set_cycle_statistics(&tables[si]);
                 mesh.build_curve(&tables[si]);
-                springs.c[spring] = crit(zm, mesh.mean_stiffness, me_s);
+                springs.c[spring] = critical_damping(zm, mesh.mean_stiffness, me_s);
                 meshes.push(mesh);
             }
             for p in 0..st.planets {
@@ -246,7 +261,12 @@ impl Assembly {
                     (e, -ar.cos()),
                     (t, -rp),
                 ];
-                let spring = springs.push(&grad, 0.0, 0.0);
+                let name = SpringName::Mesh {
+                    stage: si,
+                    planet: p,
+                    ring: true,
+                };
+                let spring = springs.push(name, &grad, 0.0, 0.0);
                 let mut mesh = Mesh::ring(
                     si,
                     spring,
@@ -258,34 +278,52 @@ impl Assembly {
                 );
                 mesh.set_cycle_statistics(&tables[si]);
                 mesh.build_curve(&tables[si]);
-                springs.c[spring] = crit(zm, mesh.mean_stiffness, me_r);
+                springs.c[spring] = critical_damping(zm, mesh.mean_stiffness, me_r);
                 meshes.push(mesh);
             }
         }
+        meshes
+    }
 
-        // Bearings and supports.
+    /// The bearings and supports of every stage: the central members' bearings along x and y,
+    /// the ring's torsional support, and each planet's radial and tangential bearing (in series
+    /// with its pin's compliance when the carrier is flexible), damped at the bearing ratio.
+    /// Returns the ring's torsional supports as (spring, ring base radius).
+    fn add_bearings(&self, springs: &mut Springs) -> Vec<(usize, f64)> {
+        let desc = self.desc;
+        let zb = desc.damping.bearing_ratio;
         let mut ring_torsional = Vec::new();
-        for (si, (st, b)) in layout.stages.iter().zip(&bodies).enumerate() {
+        for (si, (st, b)) in self.layout.stages.iter().zip(&self.bodies).enumerate() {
             let sup = &desc.stages[si].supports;
             let [sx, sy, _] = st.sun();
             let [rx, ry, rth] = st.ring();
             let [cx, cy, _] = st.carrier();
             let carrier_total = b.carrier_mass + st.planets as f64 * b.planet_mass;
-            for (i, k, m) in [
-                (sx, sup.sun_bearing, b.sun_mass),
-                (sy, sup.sun_bearing, b.sun_mass),
-                (rx, sup.ring_support, b.ring_mass),
-                (ry, sup.ring_support, b.ring_mass),
-                (cx, sup.carrier_bearing, carrier_total),
-                (cy, sup.carrier_bearing, carrier_total),
+            let (sun, ring, carrier) = (
+                Body::Sun { stage: si },
+                Body::Ring { stage: si },
+                Body::Carrier { stage: si },
+            );
+            for (i, body, motion, k, m) in [
+                (sx, sun, Motion::X, sup.sun_bearing, b.sun_mass),
+                (sy, sun, Motion::Y, sup.sun_bearing, b.sun_mass),
+                (rx, ring, Motion::X, sup.ring_support, b.ring_mass),
+                (ry, ring, Motion::Y, sup.ring_support, b.ring_mass),
+                (cx, carrier, Motion::X, sup.carrier_bearing, carrier_total),
+                (cy, carrier, Motion::Y, sup.carrier_bearing, carrier_total),
             ] {
-                springs.push(&[(i, 1.0)], k, crit(zb, k, m));
+                let name = SpringName::Bearing { body, motion };
+                springs.push(name, &[(i, 1.0)], k, critical_damping(zb, k, m));
             }
             let kt = sup.ring_torsional;
-            let s = springs.push(&[(rth, 1.0)], kt, crit(zb, kt, b.ring_inertia));
+            let s = springs.push(
+                SpringName::RingTorsionalSupport { stage: si },
+                &[(rth, 1.0)],
+                kt,
+                critical_damping(zb, kt, b.ring_inertia),
+            );
             ring_torsional.push((s, b.ring_base_radius));
-            // Planet bearing, in series with the pin's compliance when the carrier is flexible.
-            let (kr, kt) = match flexible(si) {
+            let (kr, kt) = match self.flexible(si) {
                 Some(f) => {
                     let pin = default_carrier_pin(desc, &desc.stages[si]);
                     (
@@ -299,24 +337,39 @@ impl Assembly {
                 let psi = b.planet_angles[p];
                 let [z, e, _] = st.planet(p);
                 let m = b.planet_mass;
+                let name = |motion| SpringName::PlanetBearing {
+                    stage: si,
+                    planet: p,
+                    motion,
+                };
                 springs.push(
+                    name(Motion::X),
                     &[(z, 1.0), (cx, -psi.cos()), (cy, -psi.sin())],
                     kr,
-                    crit(zb, kr, m),
+                    critical_damping(zb, kr, m),
                 );
                 springs.push(
+                    name(Motion::Y),
                     &[(e, 1.0), (cx, psi.sin()), (cy, -psi.cos())],
                     kt,
-                    crit(zb, kt, m),
+                    critical_damping(zb, kt, m),
                 );
             }
         }
+        ring_torsional
+    }
 
-        // Shafts. The shaft driving a flexible sun has the hub's torsional compliance in series.
+    /// The shafts, last: input (drive rotor to stage-1 sun), interstage (carrier to the next
+    /// sun) and output (last carrier to the load rotor), damped at the shaft ratio on the
+    /// reduced inertia of the two ends. A shaft driving a flexible sun has the hub's torsional
+    /// compliance in series. Returns the input and output shafts' spring numbers.
+    fn add_shafts(&self, springs: &mut Springs, mass: &DMatrix<f64>) -> (usize, usize) {
+        let (desc, layout, bodies) = (self.desc, &self.layout, &self.bodies);
+        let zsh = desc.shafts.damping_ratio;
         let hub = |si: usize| {
-            flexible(si).map(|f| {
+            self.flexible(si).map(|f| {
                 f.sun_hub_torsional
-                    .unwrap_or_else(|| default_sun_hub_torsional(desc, &geometry[si]))
+                    .unwrap_or_else(|| default_sun_hub_torsional(desc, &self.geometry[si]))
             })
         };
         let with_hub = |k: f64, si: usize| hub(si).map_or(k, |h| series(k, h));
@@ -328,11 +381,12 @@ impl Assembly {
         };
         let s0 = layout.stages[0].sun()[2];
         let k_in = with_hub(desc.shafts.input_stiffness, 0);
-        let i_in = reduced(drive_inertia, bodies[0].sun_inertia);
+        let i_in = reduced(self.drive_inertia(), bodies[0].sun_inertia);
         let input_shaft = springs.push(
+            SpringName::InputShaft,
             &[(layout.drive, 1.0), (s0, -1.0)],
             k_in,
-            crit(zsh, k_in, i_in),
+            critical_damping(zsh, k_in, i_in),
         );
         #[allow(clippy::needless_range_loop)] // si names the stage in three arrays
         for si in 1..layout.stages.len() {
@@ -340,41 +394,87 @@ impl Assembly {
             let s = layout.stages[si].sun()[2];
             let k = with_hub(desc.shafts.interstage_stiffness, si);
             let i = reduced(carrier_inertia(si - 1), bodies[si].sun_inertia);
-            springs.push(&[(c, 1.0), (s, -1.0)], k, crit(zsh, k, i));
+            springs.push(
+                SpringName::InterstageShaft { to: si },
+                &[(c, 1.0), (s, -1.0)],
+                k,
+                critical_damping(zsh, k, i),
+            );
         }
         let last = layout.stages.len() - 1;
         let c_last = layout.stages[last].carrier()[2];
         let k_out = desc.shafts.output_stiffness;
         let i_out = reduced(carrier_inertia(last), desc.shafts.load_inertia);
         let output_shaft = springs.push(
+            SpringName::OutputShaft,
             &[(c_last, 1.0), (layout.load, -1.0)],
             k_out,
-            crit(zsh, k_out, i_out),
+            critical_damping(zsh, k_out, i_out),
         );
+        (input_shaft, output_shaft)
+    }
+}
 
-        // Teeth of 1 mm module and bearings deflect by micrometres: 0.1 mm means the integration
-        // has left the physics. The ring's torsional support: the same at the base circle.
-        // Shafts: a twist of 1 rad is far beyond any torque the gears could carry. A shaft of
-        // zero stiffness (none: the member turns freely) carries nothing, so any twist is fine.
-        let mut deflection_limit = vec![ABSURD_DEFLECTION; springs.len()];
-        for &(s, r) in &ring_torsional {
-            deflection_limit[s] = ABSURD_DEFLECTION / r;
-        }
-        for (limit, &k) in deflection_limit[input_shaft..]
-            .iter_mut()
-            .zip(&springs.k[input_shaft..])
-        {
-            *limit = if k == 0.0 { f64::INFINITY } else { 1.0 };
-        }
+/// Largest plausible deflection of each spring, beyond which the integration is declared
+/// diverged. Teeth of 1 mm module and bearings deflect by micrometres: 0.1 mm means the
+/// integration has left the physics. The ring's torsional support: the same at the base circle.
+/// Shafts (from `first_shaft` on): a twist of 1 rad is far beyond any torque the gears could
+/// carry; a shaft of zero stiffness (none: the member turns freely) carries nothing, so any
+/// twist is fine.
+fn deflection_limits(
+    springs: &Springs,
+    ring_torsional: &[(usize, f64)],
+    first_shaft: usize,
+) -> Vec<f64> {
+    let mut limit = vec![ABSURD_DEFLECTION; springs.len()];
+    for &(s, r) in ring_torsional {
+        limit[s] = ABSURD_DEFLECTION / r;
+    }
+    for (limit, &k) in limit[first_shaft..]
+        .iter_mut()
+        .zip(&springs.k[first_shaft..])
+    {
+        *limit = if k == 0.0 { f64::INFINITY } else { 1.0 };
+    }
+    limit
+}
 
+impl Assembly {
+    /// Assembles a description: bodies, mass matrix and rotating frames, then the springs in
+    /// their fixed order (meshes, bearings, shafts), their divergence limits, and the springs
+    /// sorted for the stepping loop.
+    pub fn new(
+        desc: &GearboxDescription,
+        options: ModelOptions,
+        geometry: &[StageGeometry],
+        tables: &[StageTables],
+    ) -> Self {
+        let parts = Parts {
+            desc,
+            options,
+            geometry,
+            layout: Layout::new(desc.stages.iter().map(|s| s.planets as usize)),
+            bodies: desc
+                .stages
+                .iter()
+                .zip(geometry)
+                .map(|(s, g)| StageBodies::new(desc, s, g))
+                .collect(),
+        };
+        let (mass, frames) = parts.mass_matrix();
+        let mut springs = Springs::new();
+        let meshes = parts.add_meshes(&mut springs, tables);
+        let ring_torsional = parts.add_bearings(&mut springs);
+        let (input_shaft, output_shaft) = parts.add_shafts(&mut springs, &mass);
+        let deflection_limit = deflection_limits(&springs, &ring_torsional, input_shaft);
         springs.finish();
         let prescribed = match options.drive {
-            Drive::Speed => Some(layout.drive),
+            Drive::Speed => Some(parts.layout.drive),
             Drive::Torque => None,
         };
         Assembly {
-            layout,
-            bodies,
+            layout: parts.layout,
+            bodies: parts.bodies,
             springs,
             meshes,
             frames,

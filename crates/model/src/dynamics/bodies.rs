@@ -1,6 +1,7 @@
 //! Masses, inertias and radii of one stage's bodies: lumped overrides where given, otherwise
 //! derived from the geometry (steel, solid bodies between the stated bores and circles).
 
+use super::error::ModelError;
 use crate::description::{GearboxDescription, Stage};
 use crate::geometry::StageGeometry;
 use std::f64::consts::PI;
@@ -70,7 +71,7 @@ impl StageBodies {
 
     /// Refuses a body whose mass or inertia is not a positive number (a bore at or beyond the
     /// circle that bounds the body, or a bad lumped value); names the stage and the body.
-    pub fn check(&self, stage: usize) -> Result<(), String> {
+    pub fn check(&self, stage: usize) -> Result<(), ModelError> {
         for (what, x) in [
             ("sun mass", self.sun_mass),
             ("sun inertia", self.sun_inertia),
@@ -82,10 +83,11 @@ impl StageBodies {
             ("carrier inertia", self.carrier_inertia),
         ] {
             if !(x.is_finite() && x > 0.0) {
-                return Err(format!(
-                    "stage[{stage}]: the {what} is {x} (from the lumped value or the geometry: \
-                     is a bore at or beyond the circle that bounds the body?)"
-                ));
+                return Err(ModelError::BadBody {
+                    stage,
+                    quantity: what,
+                    value: x,
+                });
             }
         }
         Ok(())

@@ -2,7 +2,10 @@
 //! static deflection under the load torque and the centrifugal loads, so that the start-up
 //! transient is small.
 
-use super::{linear, Inputs, Model, State};
+use super::interface::{Inputs, State};
+use super::linearised::linearise;
+use super::model::Model;
+use super::right_hand_side::BRAKE_SMOOTHING_SPEED;
 use nalgebra::DVector;
 
 impl Model {
@@ -12,8 +15,8 @@ impl Model {
     /// held during that solve, so in `Drive::Torque` the start is balanced only when
     /// `input_torque` equals the load torque times the speed ratio.
     pub fn initial_state(&self, inputs: &Inputs) -> State {
-        let core = &self.core;
-        let asm = &core.asm;
+        let rhs = &self.rhs;
+        let asm = &rhs.asm;
         let l = &asm.layout;
         let n = l.len;
         let mut q = vec![0.0; n];
@@ -34,8 +37,8 @@ impl Model {
         let speeds = self.carrier_speeds(inputs.input_speed);
 
         // Static deflection: K(q0, w) dq = f_ext over the free coordinates with the drive held.
-        let k = core.stiffnesses(&q);
-        let lin = linear::linearise(core, &k, &speeds);
+        let k = rhs.stiffnesses(&q);
+        let lin = linearise(asm, &k, &speeds);
         let free: Vec<usize> = lin.free.iter().copied().filter(|&i| i != l.drive).collect();
         let pos: Vec<usize> = free
             .iter()
@@ -43,14 +46,14 @@ impl Model {
             .collect();
         let kk = lin.stiffness.select_rows(&pos).select_columns(&pos);
         let mut f = vec![0.0; n];
-        f[l.load] -= inputs.load_torque * (v[l.load] / super::BRAKE_SMOOTHING_SPEED).tanh();
+        f[l.load] -= inputs.load_torque * (v[l.load] / BRAKE_SMOOTHING_SPEED).tanh();
         for (fr, &w) in asm.frames.iter().zip(&speeds) {
             for b in &fr.bodies {
                 f[b.x] += b.mass * w * w * b.radius;
             }
         }
-        let rhs = DVector::from_iterator(free.len(), free.iter().map(|&i| f[i]));
-        if let Some(dq) = kk.lu().solve(&rhs) {
+        let f_free = DVector::from_iterator(free.len(), free.iter().map(|&i| f[i]));
+        if let Some(dq) = kk.lu().solve(&f_free) {
             if dq.iter().all(|x| x.is_finite()) {
                 for (&i, &x) in free.iter().zip(dq.iter()) {
                     q[i] = x;
@@ -58,7 +61,7 @@ impl Model {
             }
         }
         let mut a = vec![0.0; n];
-        core.accelerations_of(inputs, &q, &v, &mut a);
+        rhs.accelerations_of(inputs, &q, &v, &mut a);
         State {
             time: 0.0,
             drive_angle: q[l.drive],

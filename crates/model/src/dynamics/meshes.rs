@@ -33,7 +33,7 @@ pub const CURVE_SAMPLES_PER_CYCLE: usize = 1024;
 
 /// Mesh stiffness over one period of the mesh coordinate (one cycle when healthy; Zs cycles for
 /// a sun mesh of the cracked stage, the cracked tooth coming round once per sun turn relative
-/// to the carrier), read by linear interpolation (`hot::HotMeshes`): the stepping loop pays
+/// to the carrier), read by linear interpolation (`mesh_lookup::MeshLookup`): the stepping loop pays
 /// one table read per mesh instead of summing the pairs.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MeshCurve {

@@ -3,7 +3,8 @@
 //! and rotations are absolute, every gradient is constant, so the whole stiffness evaluation is
 //! a sparse dot product and a sparse scatter per spring (no matrix assembly in the loop).
 
-use super::core::{at, CAPACITY};
+use super::buffers::{byte, CAPACITY};
+use super::layout::SpringName;
 
 /// All springs of a model, gradients stored row-wise (compressed rows).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -16,6 +17,8 @@ pub struct Springs {
     pub k: Vec<f64>,
     /// Viscous damping coefficient.
     pub c: Vec<f64>,
+    /// What each spring is (for messages).
+    pub name: Vec<SpringName>,
     /// The same springs grouped by gradient length, for the stepping loop (built by `finish`).
     ground: Vec<Ground>,
     short: Vec<Row<3>>,
@@ -23,8 +26,7 @@ pub struct Springs {
 }
 
 /// A spring to ground on one coordinate with unit gradient (bearings, supports).
-/// Indices are bytes: the stepping buffers hold `CAPACITY` = 256 values, so a byte index needs
-/// neither a bounds check nor a mask (`Model::new` refuses larger models).
+/// Indices are bytes into the stepping buffers (`buffers::byte`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Ground {
     spring: u8,
@@ -88,8 +90,9 @@ impl Springs {
         }
     }
 
-    /// Adds a spring with gradient entries (index, coefficient); returns its number.
-    pub fn push(&mut self, entries: &[(usize, f64)], k: f64, c: f64) -> usize {
+    /// Adds the spring `name` with gradient entries (index, coefficient), stiffness `k` and
+    /// damping `c`; returns its number.
+    pub fn push(&mut self, name: SpringName, entries: &[(usize, f64)], k: f64, c: f64) -> usize {
         for &(i, g) in entries {
             if g != 0.0 {
                 self.index.push(i);
@@ -99,6 +102,7 @@ impl Springs {
         self.start.push(self.index.len());
         self.k.push(k);
         self.c.push(c);
+        self.name.push(name);
         self.k.len() - 1
     }
 
@@ -211,12 +215,6 @@ impl Springs {
             .map(|s| 0.5 * k[s] * self.deflection(s, q).powi(2))
             .sum()
     }
-}
-
-/// `i` as a byte index into the stepping buffers: wrapped like `core::at` (a no-op for the
-/// models `Model::new` accepts, which it checks right after assembly).
-pub fn byte(i: usize) -> u8 {
-    at(i) as u8
 }
 
 fn row<const N: usize>(spring: usize, idx: &[usize], grad: &[f64], c: f64) -> Row<N> {

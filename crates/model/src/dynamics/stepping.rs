@@ -5,10 +5,16 @@
 //! a substep and the opening one of the next are applied as one full kick (the same scheme,
 //! leapfrog form).
 
-use super::{Drive, Inputs, Model, Outputs, State, StepError};
+use super::error::{Divergence, StepError};
+use super::interface::{Drive, Inputs, Outputs, State};
+use super::model::Model;
 
 /// Largest plausible angular speed of any body, rad/s (about 95 000 rpm).
 const ABSURD_SPEED: f64 = 1e4;
+
+/// Most internal steps one communication step may take (a longer step is refused rather than
+/// run for hours).
+const MAX_SUBSTEPS: f64 = 1e9;
 
 impl Model {
     /// Advances `state` by `h` seconds with `inputs` held, writing `out`. No allocation.
@@ -21,27 +27,26 @@ impl Model {
         out: &mut Outputs,
     ) -> Result<(), StepError> {
         if !(h > 0.0 && h.is_finite()) {
-            return Err(StepError::BadStep(format!(
-                "step must be positive and finite, got {h}"
-            )));
+            return Err(StepError::BadStep { step: h });
         }
-        let n = self.core.asm.layout.len;
-        if state.q.len() != n || state.v.len() != n || state.a.len() != n {
-            return Err(StepError::BadStep(format!(
-                "the state has {} coordinates, this model {n}",
-                state.q.len()
-            )));
+        let n = self.rhs.asm.layout.len;
+        if let Some(got) = [state.q.len(), state.v.len(), state.a.len()]
+            .into_iter()
+            .find(|&len| len != n)
+        {
+            return Err(StepError::StateSize { got, expected: n });
         }
         let subs = (h / self.h_max).ceil().max(1.0);
-        if subs > 1e9 {
-            return Err(StepError::BadStep(format!(
-                "step {h} s needs more than 1e9 internal steps"
-            )));
+        if subs > MAX_SUBSTEPS {
+            return Err(StepError::TooManySubsteps {
+                step: h,
+                internal_step: self.h_max,
+                substeps: subs,
+                max: MAX_SUBSTEPS,
+            });
         }
-        self.saved.0.copy_from_slice(&state.q);
-        self.saved.1.copy_from_slice(&state.v);
-        self.saved.2.copy_from_slice(&state.a);
-        let drive = self.core.asm.layout.drive;
+        self.saved.save(state);
+        let drive = self.rhs.asm.layout.drive;
         if self.options.drive == Drive::Speed {
             state.v[drive] = inputs.input_speed;
         }
@@ -58,7 +63,7 @@ impl Model {
             *qi += dt * *vi;
         }
         for i in 1..=steps {
-            self.core.accelerations(inputs, dt, sc);
+            self.rhs.accelerations(inputs, dt, sc);
             if i == steps {
                 for (vi, ai) in sc.v[..n].iter_mut().zip(&sc.a[..n]) {
                     *vi += half * ai;
@@ -72,12 +77,10 @@ impl Model {
         }
         sc.store(&mut state.q, &mut state.v, &mut state.a);
         let (q, v) = (&state.q, &state.v);
-        if let Err(what) = self.check(q, v) {
+        if let Err(cause) = self.check(q, v) {
             let time = state.time + h;
-            state.q.copy_from_slice(&self.saved.0);
-            state.v.copy_from_slice(&self.saved.1);
-            state.a.copy_from_slice(&self.saved.2);
-            return Err(StepError::Diverged { time, what });
+            self.saved.restore(state);
+            return Err(StepError::Diverged { time, cause });
         }
         state.time += h;
         state.drive_angle = state.q[drive];
@@ -89,42 +92,52 @@ impl Model {
     /// so that the next `advance` starts from consistent accelerations.
     pub fn refresh(&mut self, state: &mut State, inputs: &Inputs) {
         if self.options.drive == Drive::Speed {
-            state.v[self.core.asm.layout.drive] = inputs.input_speed;
+            state.v[self.rhs.asm.layout.drive] = inputs.input_speed;
         }
         self.scratch.load(&state.q, &state.v, &state.a);
         // The state's own instant: stiffnesses at the point (no substep to average over).
-        self.core.accelerations(inputs, 0.0, &mut self.scratch);
+        self.rhs.accelerations(inputs, 0.0, &mut self.scratch);
         self.scratch.store(&mut state.q, &mut state.v, &mut state.a);
     }
 
-    /// Finds non-finite numbers and absurd deflections or speeds.
-    fn check(&self, q: &[f64], v: &[f64]) -> Result<(), String> {
+    /// Finds non-finite numbers and absurd deflections or speeds; names the body or spring.
+    fn check(&self, q: &[f64], v: &[f64]) -> Result<(), Divergence> {
+        let asm = &self.rhs.asm;
+        let coordinate = |i: usize| {
+            asm.layout
+                .coordinate(i)
+                .expect("an index of the state is a coordinate of its layout")
+        };
         if let Some(i) = q.iter().chain(v).position(|x| !x.is_finite()) {
-            return Err(format!("coordinate {} is not finite", i % q.len()));
+            return Err(Divergence::NotFinite {
+                coordinate: coordinate(i % q.len()),
+                quantity: if i < q.len() { "position" } else { "speed" },
+            });
         }
         // The scratch still holds the q just stored into the state.
-        let asm = &self.core.asm;
         if let Some((s, d)) = asm
             .springs
             .first_over(&self.scratch.q, &asm.deflection_limit)
         {
-            return Err(format!(
-                "spring {s} deflects by {d:e} (more than the plausible {:e})",
-                asm.deflection_limit[s]
-            ));
+            return Err(Divergence::Deflection {
+                spring: asm.springs.name[s],
+                deflection: d,
+                limit: asm.deflection_limit[s],
+            });
         }
         if let Some(i) = v.iter().position(|x| x.abs() > ABSURD_SPEED) {
-            return Err(format!(
-                "coordinate {i} moves at {:e} (more than {ABSURD_SPEED} rad/s or m/s)",
-                v[i]
-            ));
+            return Err(Divergence::Speed {
+                coordinate: coordinate(i),
+                speed: v[i],
+                limit: ABSURD_SPEED,
+            });
         }
         Ok(())
     }
 
-    /// Outputs after a step of `h` seconds; `self.saved.1` still holds the speeds before it.
+    /// Outputs after a step of `h` seconds; `self.saved.v` still holds the speeds before it.
     fn write_outputs(&self, state: &State, h: f64, out: &mut Outputs) {
-        let asm = &self.core.asm;
+        let asm = &self.rhs.asm;
         let l = &asm.layout;
         for (o, st) in out.carrier_angular_acceleration.iter_mut().zip(&l.stages) {
             *o = state.a[st.carrier()[2]];
@@ -135,7 +148,7 @@ impl Model {
             .zip(&l.stages)
         {
             let c = st.carrier()[2];
-            *o = (state.v[c] - self.saved.1[c]) / h;
+            *o = (state.v[c] - self.saved.v[c]) / h;
         }
         out.input_shaft_speed = state.v[l.drive];
         out.output_shaft_speed = state.v[l.load];

@@ -1,26 +1,24 @@
 //! Turning gearbox: M q'' + G q' + K q = 0 (damping left out: natural frequencies), written as
 //! the first-order system z' = A z, z = (q, q'), A = [[0, I], [-M^-1 K, -M^-1 G]], solved with
 //! faer's general eigendecomposition. Eigenvalues come as +-i w pairs; the one with w > 0 is kept.
+//! faer rather than nalgebra here: the shapes need the eigenvectors of a general (non-symmetric)
+//! real matrix, and nalgebra 0.33 gives only its eigenvalues (`complex_eigenvalues`, from the
+//! Schur form; its general `Eigen` is not compiled in). The mass normalisation is
+//! `crate::cholesky`, as in the rest of the model.
 
 use super::ModesError;
-use crate::dynamics::linear::Linearised;
+use crate::cholesky::CholeskyFactor;
+use crate::dynamics::linearised::Linearised;
 
-/// (frequencies in Hz, real shapes over the free coordinates).
-pub fn modes(lin: &Linearised) -> Result<(Vec<f64>, Vec<Vec<f64>>), ModesError> {
+/// (frequencies in Hz, real shapes over the free coordinates) of `lin`, linearised at
+/// `input_speed` (rad/s, for the error message).
+pub fn modes(lin: &Linearised, input_speed: f64) -> Result<(Vec<f64>, Vec<Vec<f64>>), ModesError> {
     let n = lin.mass.nrows();
     // Mass-normalised coordinates y = L^T q (M = L L^T) and velocities scaled by a reference
     // frequency, so that every block of A is of order one (the solver's accuracy depends on it).
-    let l = lin
-        .mass
-        .clone()
-        .cholesky()
-        .ok_or_else(|| ModesError::Solver("the mass matrix is not positive definite".into()))?
-        .l();
-    let linv = l
-        .try_inverse()
-        .ok_or_else(|| ModesError::Solver("the mass matrix is singular".into()))?;
-    let kt = &linv * &lin.stiffness * linv.transpose();
-    let gt = &linv * &lin.gyroscopic * linv.transpose();
+    let mass = CholeskyFactor::new(&lin.mass, "mass matrix")?.normalisation()?;
+    let kt = mass.normalise(&lin.stiffness);
+    let gt = mass.normalise(&lin.gyroscopic);
     let w_ref = (kt.trace() / n as f64).abs().sqrt().max(1.0);
     let a = faer::Mat::<f64>::from_fn(2 * n, 2 * n, |r, c| match (r < n, c < n) {
         (true, true) => 0.0,
@@ -28,9 +26,11 @@ pub fn modes(lin: &Linearised) -> Result<(Vec<f64>, Vec<Vec<f64>>), ModesError> 
         (false, true) => -kt[(r - n, c)] / w_ref,
         (false, false) => -gt[(r - n, c - n)],
     });
-    let eig = a
-        .eigen()
-        .map_err(|e| ModesError::Solver(format!("{e:?}")))?;
+    // faer's only failure is the QR iteration not converging (`EvdError::NoConvergence`).
+    let eig = a.eigen().map_err(|_| ModesError::NoConvergence {
+        size: 2 * n,
+        input_speed,
+    })?;
     let s = eig.S().column_vector();
     let u = eig.U();
     let mut found = Vec::new();
@@ -52,7 +52,7 @@ pub fn modes(lin: &Linearised) -> Result<(Vec<f64>, Vec<Vec<f64>>), ModesError> 
         // Back to q = L^-T y, real and imaginary parts separately.
         let re = nalgebra::DVector::from_fn(n, |r, _| (u[(r, k)] * turn).re);
         let im = nalgebra::DVector::from_fn(n, |r, _| (u[(r, k)] * turn).im);
-        let (qr, qi) = (linv.transpose() * re, linv.transpose() * im);
+        let (qr, qi) = (mass.denormalise_vector(&re), mass.denormalise_vector(&im));
         let shape: Vec<f64> = (0..n)
             .map(|r| qr[r].hypot(qi[r]) * if qr[r] < 0.0 { -1.0 } else { 1.0 })
             .collect();

@@ -14,7 +14,8 @@ mod gyroscopic;
 
 pub use classify::{classify, ModeKind};
 
-use crate::dynamics::{linear, Model};
+use crate::cholesky::CholeskyError;
+use crate::dynamics::{linearised, Model};
 use serde::{Deserialize, Serialize};
 
 /// One natural mode.
@@ -36,21 +37,28 @@ pub const MULTIPLICITY_TOLERANCE: f64 = 1e-6;
 /// Why the modal analysis failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModesError {
-    #[error("the eigenvalue solver failed: {0}")]
-    Solver(String),
-    #[error("input speed must be finite, got {0} rad/s")]
-    BadSpeed(f64),
+    /// The mass matrix over the free coordinates could not be factored.
+    #[error("{0}")]
+    MassMatrix(#[from] CholeskyError),
+    /// The general eigensolver of the turning gearbox's state-space matrix did not converge.
+    #[error(
+        "the eigenvalue solver did not converge on the {size} x {size} state-space matrix at \
+         {input_speed} rad/s input speed"
+    )]
+    NoConvergence { size: usize, input_speed: f64 },
+    #[error("the input speed must be finite, got {input_speed} rad/s")]
+    BadSpeed { input_speed: f64 },
 }
 
 /// Natural modes of `model` at `input_speed` (rad/s; 0: at rest), ascending in frequency.
 pub fn natural_modes(model: &Model, input_speed: f64) -> Result<Vec<Mode>, ModesError> {
     if !input_speed.is_finite() {
-        return Err(ModesError::BadSpeed(input_speed));
+        return Err(ModesError::BadSpeed { input_speed });
     }
     let lin = model.linearised(input_speed);
     let n = model.layout().len;
     let (freqs, shapes): (Vec<f64>, Vec<Vec<f64>>) = if input_speed == 0.0 {
-        let (w2, phi) = linear::undamped_modes(&lin).map_err(ModesError::Solver)?;
+        let (w2, phi) = linearised::undamped_modes(&lin)?;
         let f = w2
             .iter()
             .map(|&x| x.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
@@ -60,7 +68,7 @@ pub fn natural_modes(model: &Model, input_speed: f64) -> Result<Vec<Mode>, Modes
             .collect();
         (f, s)
     } else {
-        gyroscopic::modes(&lin)?
+        gyroscopic::modes(&lin, input_speed)?
     };
     let mut modes: Vec<Mode> = freqs
         .iter()

@@ -142,35 +142,26 @@ pub fn mean_mesh_stiffness(table: &PairTable) -> f64 {
     h * (inner + 0.5 * (table.samples[0] + table.samples[n]))
 }
 
-/// Maximum of the healthy mesh stiffness over one mesh cycle, N/m. The mesh curve is piecewise
-/// linear with jumps where a pair enters or leaves; its supremum is at a sample point of one of
-/// the pairs or just before a pair leaves, so those points are evaluated.
-pub fn max_mesh_stiffness(table: &PairTable) -> f64 {
+/// The healthy mesh stiffness, N/m, at the points of one mesh cycle where its extremes lie: the
+/// mesh curve is piecewise linear with jumps where a pair enters or leaves, so its supremum and
+/// infimum are at a sample point of one of the pairs or just before a pair leaves.
+fn mesh_stiffness_at_extreme_points(table: &PairTable) -> impl Iterator<Item = f64> + '_ {
     let n = table.samples.len() - 1;
     let eps = table.contact_ratio;
-    let healthy = |_: i64| false;
-    let mut best = 0.0f64;
-    for i in 0..=n {
+    (0..=n).flat_map(move |i| {
         let x = (eps * i as f64 / n as f64).rem_euclid(1.0);
-        best = best.max(table.mesh(x, table, healthy));
         // Just before the sample (a pair leaving at sigma = eps is still in contact there).
         let before = (x - 1e-12 * eps).rem_euclid(1.0);
-        best = best.max(table.mesh(before, table, healthy));
-    }
-    best
+        [x, before].map(|x| table.mesh(x, table, |_| false))
+    })
 }
 
-/// Minimum of the healthy mesh stiffness over one mesh cycle, N/m (same points as the maximum).
+/// Maximum of the healthy mesh stiffness over one mesh cycle, N/m.
+pub fn max_mesh_stiffness(table: &PairTable) -> f64 {
+    mesh_stiffness_at_extreme_points(table).fold(0.0, f64::max)
+}
+
+/// Minimum of the healthy mesh stiffness over one mesh cycle, N/m.
 pub fn min_mesh_stiffness(table: &PairTable) -> f64 {
-    let n = table.samples.len() - 1;
-    let eps = table.contact_ratio;
-    let healthy = |_: i64| false;
-    let mut best = f64::INFINITY;
-    for i in 0..=n {
-        let x = (eps * i as f64 / n as f64).rem_euclid(1.0);
-        best = best.min(table.mesh(x, table, healthy));
-        let before = (x - 1e-12 * eps).rem_euclid(1.0);
-        best = best.min(table.mesh(before, table, healthy));
-    }
-    best
+    mesh_stiffness_at_extreme_points(table).fold(f64::INFINITY, f64::min)
 }

@@ -1,15 +1,16 @@
-//! The mesh curves laid out for the stepping loop: one flat sample array and a small record per
-//! mesh with the coordinate map already in samples, so a mesh costs one interpolation.
+//! The mesh curves laid out for the stepping loop (the mesh lookup): one flat sample array and a
+//! small record per mesh with the coordinate map already in samples, so a mesh costs one
+//! interpolation (or, where the substep's window reaches a tooth-engagement jump, the exact
+//! window mean from a running integral).
 
-use super::core::CAPACITY;
+use super::buffers::{byte, CAPACITY};
 use super::meshes::{Mesh, CURVE_SAMPLES_PER_CYCLE};
-use super::springs::byte;
 
 /// One mesh of a group: u = scale (q[plus] - q[minus]) + offset in curve samples, wrapped into
 /// [0, len) and interpolated between samples[base + i] and samples[base + i + 1].
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct HotMesh {
-    /// Byte index into the stepping buffers (see `springs::byte`).
+struct LookupMesh {
+    /// Byte index into the stepping buffers (`buffers::byte`).
     spring: u8,
     offset: f64,
     len: f64,
@@ -23,7 +24,7 @@ struct HotMesh {
 /// Meshes on the same coordinate difference (the sun meshes of a stage, its ring meshes):
 /// the difference, its rate and the averaging window are computed once for them all.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct HotGroup {
+struct LookupGroup {
     plus: u8,
     minus: u8,
     scale: f64,
@@ -35,9 +36,9 @@ struct HotGroup {
 /// All mesh curves of a model. Meshes with the same curve (the planets of a stage, whose
 /// phases are in their offsets) share one copy, which keeps the tables in cache.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct HotMeshes {
-    groups: Vec<HotGroup>,
-    items: Vec<HotMesh>,
+pub struct MeshLookup {
+    groups: Vec<LookupGroup>,
+    items: Vec<LookupMesh>,
     /// Per sample: stiffness, integral of the piecewise-linear stiffness from the start of the
     /// curve to this sample (N/m x samples; the integral of a whole period is `total` of the
     /// mesh), and the distance in samples from the interval starting here to the nearest jump
@@ -94,41 +95,41 @@ fn jump_distances(c: &[f64]) -> Vec<f64> {
     near
 }
 
-impl HotMeshes {
+impl MeshLookup {
     pub fn new(meshes: &[Mesh]) -> Self {
         let per = CURVE_SAMPLES_PER_CYCLE as f64;
-        let mut hot = HotMeshes::default();
+        let mut lookup = MeshLookup::default();
         for m in meshes {
             let n = m.curve.samples.len() - 1;
             let c = &m.curve.samples;
             let same = |&&(b, len): &&(usize, usize)| {
                 len == c.len()
-                    && hot.samples[b..b + len]
+                    && lookup.samples[b..b + len]
                         .iter()
                         .map(|s| s[0])
                         .eq(c.iter().copied())
             };
-            let base = match hot.curves.iter().find(same) {
+            let base = match lookup.curves.iter().find(same) {
                 Some(&(b, _)) => b,
                 None => {
-                    let b = hot.samples.len();
+                    let b = lookup.samples.len();
                     let near = jump_distances(c);
                     let mut integral = 0.0;
                     for (i, &k) in c.iter().enumerate() {
-                        hot.samples.push([k, integral, near[i % n]]);
+                        lookup.samples.push([k, integral, near[i % n]]);
                         if let Some(&next) = c.get(i + 1) {
                             integral += 0.5 * (k + next);
                         }
                     }
-                    hot.curves.push((b, c.len()));
+                    lookup.curves.push((b, c.len()));
                     b
                 }
             };
             let (plus, minus, scale) = (byte(m.plus), byte(m.minus), m.scale * per);
-            let index = hot.items.len();
-            match hot.groups.last_mut() {
+            let index = lookup.items.len();
+            match lookup.groups.last_mut() {
                 Some(g) if (g.plus, g.minus, g.scale) == (plus, minus, scale) => g.end += 1,
-                _ => hot.groups.push(HotGroup {
+                _ => lookup.groups.push(LookupGroup {
                     plus,
                     minus,
                     scale,
@@ -136,17 +137,17 @@ impl HotMeshes {
                     end: index + 1,
                 }),
             }
-            hot.items.push(HotMesh {
+            lookup.items.push(LookupMesh {
                 spring: byte(m.spring),
                 offset: m.offset * per,
                 len: n as f64,
                 inv_len: 1.0 / n as f64,
                 base,
                 top: n as i64 - 1,
-                total: hot.samples[base + n][1],
+                total: lookup.samples[base + n][1],
             });
         }
-        hot
+        lookup
     }
 
     /// Writes every mesh's stiffness into `k`: at the angles `q` when `window` is 0, otherwise
@@ -193,13 +194,13 @@ impl HotMeshes {
 
     /// `u` wrapped into [0, len] (see `floor`).
     #[inline(always)]
-    fn wrap(m: &HotMesh, u: f64) -> f64 {
+    fn wrap(m: &LookupMesh, u: f64) -> f64 {
         u - m.len * floor(u * m.inv_len)
     }
 
     /// Sample interval of `w` in [0, len]: (index into `samples`, fraction).
     #[inline(always)]
-    fn interval(m: &HotMesh, w: f64) -> (usize, f64) {
+    fn interval(m: &LookupMesh, w: f64) -> (usize, f64) {
         // The integer part without `as`, whose saturating conversion costs a few branches:
         // adding 1.5 x 2^52 puts round(w - 0.5) = floor(w) (or floor(w) - 1 at an exact
         // integer, where the fraction 1 reads the same value) in the low mantissa bits, exact
@@ -219,14 +220,14 @@ impl HotMeshes {
     }
 
     #[inline(always)]
-    fn point(&self, m: &HotMesh, u: f64) -> f64 {
+    fn point(&self, m: &LookupMesh, u: f64) -> f64 {
         let (j, f) = Self::interval(m, Self::wrap(m, u));
         self.lerp(j, f)
     }
 
     /// Integral of the curve from the start of its period to `w` in [0, len].
     #[inline(always)]
-    fn integral(&self, m: &HotMesh, w: f64) -> f64 {
+    fn integral(&self, m: &LookupMesh, w: f64) -> f64 {
         let (j, f) = Self::interval(m, w);
         let pair = &self.samples[j..j + 2];
         let (k0, k1) = (pair[0][0], pair[1][0]);
@@ -235,7 +236,7 @@ impl HotMeshes {
 
     /// Integral of the curve over [u - half, u + half].
     #[inline(always)]
-    fn mean(&self, m: &HotMesh, u: f64, half: f64) -> f64 {
+    fn mean(&self, m: &LookupMesh, u: f64, half: f64) -> f64 {
         if half >= 0.5 * m.len {
             // A window of half a period or more (absurd speeds): whole periods plus the rest.
             let width = 2.0 * half;

@@ -1,0 +1,282 @@
+//! The model: built from a description (`Model::new`), then changed (crack, internal step),
+//! queried (geometry, bodies, layout, step figures, energy, linearised matrices) and stepped
+//! (`initial.rs`, `stepping.rs`).
+
+use super::assembly::Assembly;
+use super::bodies::StageBodies;
+use super::buffers::CAPACITY;
+use super::error::ModelError;
+use super::interface::{Energy, ModelOptions, Outputs, State};
+use super::layout::Layout;
+use super::linearised::{linearise, Linearised};
+use super::mesh_lookup::MeshLookup;
+use super::right_hand_side::{RightHandSide, Scratch};
+use super::stability::{self, StepLimit};
+use crate::description::{CrackLevel, GearboxDescription};
+use crate::geometry::{stage_geometry, StageGeometry};
+use crate::stiffness::{cracked_table, stage_tables};
+
+/// The linearised model at rest with every mesh at its maximum stiffness: the stiffest the
+/// model gets, so its step limit holds at every mesh position.
+fn stiffest(asm: &Assembly) -> Linearised {
+    let mut k = asm.springs.k.clone();
+    for m in &asm.meshes {
+        k[m.spring] = m.max_stiffness;
+    }
+    linearise(asm, &k, &vec![0.0; asm.layout.stages.len()])
+}
+
+/// A built model: geometry, tables, matrices and scratch space.
+#[derive(Debug, Clone)]
+pub struct Model {
+    desc: GearboxDescription,
+    pub(super) options: ModelOptions,
+    crack: CrackLevel,
+    geometry: Vec<StageGeometry>,
+    pub(super) rhs: RightHandSide,
+    pub(super) scratch: Scratch,
+    /// The state at the start of the step being taken: restored when the step diverges, and
+    /// its speeds give the step-mean accelerations.
+    pub(super) saved: SavedState,
+    /// The step figures from the stiffest linearised model (`stability::step_limit`).
+    limits: StepLimit,
+    /// Largest internal step, s: `limits.h_max` unless overridden (`set_internal_step`).
+    pub(super) h_max: f64,
+}
+
+/// A copy of the state's vectors (positions, speeds, accelerations), preallocated.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct SavedState {
+    pub q: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+}
+
+impl SavedState {
+    fn new(n: usize) -> Self {
+        SavedState {
+            q: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+        }
+    }
+
+    /// Copies the state's vectors in.
+    pub fn save(&mut self, state: &State) {
+        self.q.copy_from_slice(&state.q);
+        self.v.copy_from_slice(&state.v);
+        self.a.copy_from_slice(&state.a);
+    }
+
+    /// Copies them back into `state`.
+    pub fn restore(&self, state: &mut State) {
+        state.q.copy_from_slice(&self.q);
+        state.v.copy_from_slice(&self.v);
+        state.a.copy_from_slice(&self.a);
+    }
+}
+
+impl Model {
+    /// Builds the model of `desc` with `options` and `crack`: geometry and stiffness tables per
+    /// stage, the assembly, M^-1 and the mesh lookup, then the internal step from the stability
+    /// limit. Refuses an invalid description or crack, a model larger than the stepping buffers,
+    /// a body without positive mass or inertia, and a model with no stable explicit step.
+    pub fn new(
+        desc: &GearboxDescription,
+        options: ModelOptions,
+        crack: CrackLevel,
+    ) -> Result<Self, ModelError> {
+        desc.validate()?;
+        crack.validate(desc.stages[desc.crack.stage].face_width)?;
+        let geometry = (0..desc.stages.len())
+            .map(|i| stage_geometry(desc, i))
+            .collect::<Result<Vec<_>, _>>()?;
+        let tables = geometry
+            .iter()
+            .enumerate()
+            .map(|(i, g)| stage_tables(desc, i, g, options.fidelity, crack))
+            .collect::<Result<Vec<_>, _>>()?;
+        let asm = Assembly::new(desc, options, &geometry, &tables);
+        if asm.layout.len > CAPACITY || asm.springs.len() > CAPACITY {
+            return Err(ModelError::TooLarge {
+                coordinates: asm.layout.len,
+                springs: asm.springs.len(),
+                capacity: CAPACITY,
+            });
+        }
+        for (i, b) in asm.bodies.iter().enumerate() {
+            b.check(i)?;
+        }
+        let rhs = RightHandSide::new(asm, tables, options.drive)?;
+        let limits = stability::step_limit(&stiffest(&rhs.asm))?;
+        let scratch = rhs.new_scratch();
+        let n = rhs.asm.layout.len;
+        Ok(Model {
+            desc: desc.clone(),
+            options,
+            crack,
+            geometry,
+            rhs,
+            scratch,
+            saved: SavedState::new(n),
+            limits,
+            h_max: limits.h_max,
+        })
+    }
+
+    pub fn description(&self) -> &GearboxDescription {
+        &self.desc
+    }
+
+    pub fn options(&self) -> ModelOptions {
+        self.options
+    }
+
+    pub fn crack(&self) -> CrackLevel {
+        self.crack
+    }
+
+    /// Changes the crack from the next step on (rebuilds the cracked-tooth table only).
+    pub fn set_crack(&mut self, crack: CrackLevel) -> Result<(), ModelError> {
+        crack.validate(self.desc.stages[self.desc.crack.stage].face_width)?;
+        let s = self.desc.crack.stage;
+        let table = cracked_table(&self.desc, &self.geometry[s], self.options.fidelity, crack)?;
+        self.rhs.tables[s].sun_planet_cracked = table;
+        let rhs = &mut self.rhs;
+        for m in rhs
+            .asm
+            .meshes
+            .iter_mut()
+            .filter(|m| m.stage == s && !m.ring)
+        {
+            m.build_curve(&rhs.tables[s]);
+        }
+        rhs.lookup = MeshLookup::new(&rhs.asm.meshes);
+        self.crack = crack;
+        Ok(())
+    }
+
+    /// Geometry of each stage, as used by the model.
+    pub fn geometry(&self) -> &[StageGeometry] {
+        &self.geometry
+    }
+
+    /// Masses, inertias and radii of each stage's bodies, as used by the model.
+    pub fn bodies(&self) -> &[StageBodies] {
+        &self.rhs.asm.bodies
+    }
+
+    /// Where each coordinate sits in `State::q`.
+    pub fn layout(&self) -> &Layout {
+        &self.rhs.asm.layout
+    }
+
+    /// Highest natural frequency of the linearised model at maximum mesh stiffness, Hz.
+    pub fn highest_natural_frequency_hz(&self) -> f64 {
+        self.limits.omega_max / (2.0 * std::f64::consts::PI)
+    }
+
+    /// Stability limit of the internal step, s: the largest substep for which the stepping
+    /// scheme is stable on the stiffest linearised model (`STEP_SAFETY`).
+    pub fn stability_limit(&self) -> f64 {
+        self.limits.h_limit
+    }
+
+    /// Largest internal step, s (each communication step is cut into equal substeps no longer
+    /// than this).
+    pub fn internal_step(&self) -> f64 {
+        self.h_max
+    }
+
+    /// Overrides the largest internal step (convergence studies; a step beyond the stability
+    /// limit 2 / omega_max makes the integration diverge, which `advance` reports).
+    pub fn set_internal_step(&mut self, h: f64) -> Result<(), ModelError> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(ModelError::BadInternalStep { step: h });
+        }
+        self.h_max = h;
+        Ok(())
+    }
+
+    /// With `true`, every mesh keeps its cycle-mean stiffness (a time-invariant model: energy
+    /// checks and comparison with the modal analysis).
+    pub fn set_mean_mesh_stiffness(&mut self, on: bool) {
+        self.rhs.mean_mesh = on;
+    }
+
+    /// The linearised model at the given input speed (rad/s), meshes at their mean stiffness.
+    pub fn linearised(&self, input_speed: f64) -> Linearised {
+        let mut k = self.rhs.asm.springs.k.clone();
+        for m in &self.rhs.asm.meshes {
+            k[m.spring] = m.mean_stiffness;
+        }
+        linearise(&self.rhs.asm, &k, &self.carrier_speeds(input_speed))
+    }
+
+    /// Carrier speed of each stage for the given input speed (rigid kinematics), rad/s.
+    pub fn carrier_speeds(&self, input_speed: f64) -> Vec<f64> {
+        let mut w = input_speed;
+        self.rhs
+            .asm
+            .bodies
+            .iter()
+            .map(|b| {
+                w *= b.carrier_over_sun();
+                w
+            })
+            .collect()
+    }
+
+    /// Overall speed ratio output / input (rigid kinematics).
+    pub fn speed_ratio(&self) -> f64 {
+        self.carrier_speeds(1.0).last().copied().unwrap_or(1.0)
+    }
+
+    /// Kinetic energy (the exact rotating-frame expression, docs/dynamics.md) and elastic energy
+    /// at the current mesh stiffnesses.
+    pub fn energy(&self, state: &State) -> Energy {
+        let (q, v) = (&state.q, &state.v);
+        let asm = &self.rhs.asm;
+        let mut kinetic = 0.0;
+        for (i, row) in asm.mass.row_iter().enumerate() {
+            // Rotations and the carrier-planet couplings; translations are done below.
+            if asm
+                .frames
+                .iter()
+                .any(|f| f.bodies.iter().any(|b| b.x == i || b.y == i))
+            {
+                continue;
+            }
+            if Some(i) == asm.prescribed {
+                continue;
+            }
+            kinetic += 0.5 * row[i] * v[i] * v[i];
+        }
+        for fr in &asm.frames {
+            let w = v[fr.carrier];
+            for b in &fr.bodies {
+                let vx = v[b.x] - w * q[b.y];
+                let vy = v[b.y] + w * (b.radius + q[b.x]);
+                // The constant part m w^2 r_c^2 / 2 is already in M[theta_c, theta_c].
+                kinetic += 0.5 * b.mass * (vx * vx + vy * vy - (w * b.radius).powi(2));
+            }
+        }
+        let k = self.rhs.stiffnesses(q);
+        Energy {
+            kinetic,
+            elastic: asm.springs.energy(&k, q),
+        }
+    }
+
+    /// Outputs sized for this model.
+    pub fn new_outputs(&self) -> Outputs {
+        let meshes = self.rhs.asm.meshes.len();
+        Outputs {
+            carrier_angular_acceleration: vec![0.0; self.desc.stages.len()],
+            carrier_mean_angular_acceleration: vec![0.0; self.desc.stages.len()],
+            mesh_force: vec![0.0; meshes],
+            mesh_stiffness: vec![0.0; meshes],
+            ..Default::default()
+        }
+    }
+}

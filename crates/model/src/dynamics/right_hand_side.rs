@@ -1,0 +1,186 @@
+//! The right-hand side of the equations of motion, evaluated in preallocated scratch space:
+//! springs (meshes refreshed from the tables), rotating-frame terms, drive and brake torques,
+//! then a = M^-1 F with the inverse precomputed once (sparse rows).
+
+use super::assembly::Assembly;
+use super::buffers::{at, buf, Buf, CAPACITY};
+use super::error::ModelError;
+use super::interface::{Drive, Inputs};
+use super::mesh_lookup::MeshLookup;
+use super::sparse_rows::SparseRows;
+use crate::cholesky::CholeskyFactor;
+use crate::stiffness::StageTables;
+use nalgebra::DMatrix;
+
+/// Angular speed, rad/s, below which the brake torque fades out: the brake torque is
+/// -T tanh(omega / BRAKE_SMOOTHING_SPEED), a smooth sign that keeps standstill and reversal
+/// well posed. 0.1 rad/s is 1.5 % of the output speed at 30 Hz input, and keeps the brake's
+/// equivalent damping T / omega_0 far below the stability limit of the internal step
+/// (assumed; see docs/dynamics.md).
+pub const BRAKE_SMOOTHING_SPEED: f64 = 0.1;
+
+/// Scratch of the stepping loop: the state being stepped and one evaluation's results, in
+/// fixed-length buffers (entries past the model's size stay 0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scratch {
+    pub q: Buf,
+    pub v: Buf,
+    pub a: Buf,
+    /// Current spring stiffnesses (constants, and the meshes refreshed every evaluation).
+    pub k: Buf,
+    pub force: Buf,
+    pub spring_force: Buf,
+}
+
+impl Scratch {
+    /// Copies (q, v, a) in.
+    pub fn load(&mut self, q: &[f64], v: &[f64], a: &[f64]) {
+        self.q[..q.len()].copy_from_slice(q);
+        self.v[..v.len()].copy_from_slice(v);
+        self.a[..a.len()].copy_from_slice(a);
+    }
+
+    /// Copies (q, v, a) out.
+    pub fn store(&self, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        q.copy_from_slice(&self.q[..q.len()]);
+        v.copy_from_slice(&self.v[..v.len()]);
+        a.copy_from_slice(&self.a[..a.len()]);
+    }
+}
+
+/// The state-independent part of a model and the evaluation of its right-hand side.
+#[derive(Debug, Clone)]
+pub struct RightHandSide {
+    pub asm: Assembly,
+    pub tables: Vec<StageTables>,
+    /// Inverse mass matrix; the prescribed drive's row is empty (it does not accelerate).
+    pub minv: SparseRows,
+    pub drive: Drive,
+    /// Use each mesh's cycle-mean stiffness instead of the tables (energy checks, modes).
+    pub mean_mesh: bool,
+    /// The mesh curves in the stepping loop's layout (rebuild after changing a curve).
+    pub lookup: MeshLookup,
+}
+
+impl RightHandSide {
+    /// Precomputes M^-1 over the free coordinates (the prescribed drive's row and column stay
+    /// empty) and the mesh lookup.
+    pub fn new(asm: Assembly, tables: Vec<StageTables>, drive: Drive) -> Result<Self, ModelError> {
+        let free = asm.free();
+        let mf = asm.mass.select_rows(&free).select_columns(&free);
+        let inv = CholeskyFactor::new(&mf, "mass matrix")?.inverse();
+        let n = asm.layout.len;
+        let mut full = DMatrix::<f64>::zeros(n, n);
+        for (a, &i) in free.iter().enumerate() {
+            for (b, &j) in free.iter().enumerate() {
+                full[(i, j)] = inv[(a, b)];
+            }
+        }
+        Ok(RightHandSide {
+            minv: SparseRows::from_dense(&full),
+            lookup: MeshLookup::new(&asm.meshes),
+            asm,
+            tables,
+            drive,
+            mean_mesh: false,
+        })
+    }
+
+    /// Scratch for this model (the constant stiffnesses filled in).
+    pub fn new_scratch(&self) -> Scratch {
+        let mut k = buf();
+        k[..self.asm.springs.len()].copy_from_slice(&self.asm.springs.k);
+        Scratch {
+            q: buf(),
+            v: buf(),
+            a: buf(),
+            k,
+            force: buf(),
+            spring_force: buf(),
+        }
+    }
+
+    /// Stiffness of every spring at the angles `q` (constants, meshes from their curves).
+    pub fn stiffnesses(&self, q: &[f64]) -> Vec<f64> {
+        let mut s = self.new_scratch();
+        s.q[..q.len()].copy_from_slice(q);
+        self.update_meshes(&s.q, &s.v, 0.0, &mut s.k);
+        s.k[..self.asm.springs.len()].to_vec()
+    }
+
+    /// Refreshes the mesh stiffnesses in `k` for the angles in `q` (averaged over `window`
+    /// seconds at the speeds `v`, see `MeshLookup::update`).
+    #[inline]
+    pub fn update_meshes(
+        &self,
+        q: &[f64; CAPACITY],
+        v: &[f64; CAPACITY],
+        window: f64,
+        k: &mut [f64; CAPACITY],
+    ) {
+        if self.mean_mesh {
+            for m in &self.asm.meshes {
+                k[at(m.spring)] = m.mean_stiffness;
+            }
+        } else {
+            self.lookup.update(q, v, window, k);
+        }
+    }
+
+    /// Generalised forces at (s.q, s.v) into `s.force` (springs, rotating frame, torques), the
+    /// mesh stiffnesses averaged over the substep of `window` seconds the evaluation stands for
+    /// (0: read at the point; `MeshLookup::update`).
+    #[inline]
+    pub fn forces(&self, inputs: &Inputs, window: f64, s: &mut Scratch) {
+        let Scratch {
+            q,
+            v,
+            k,
+            force,
+            spring_force,
+            ..
+        } = s;
+        let (q, v): (&[f64; CAPACITY], &[f64; CAPACITY]) = (q, v);
+        self.update_meshes(q, v, window, k);
+        force[..self.asm.layout.len].fill(0.0);
+        self.asm.springs.add_forces(k, q, v, force, spring_force);
+        let f = force;
+        // Rotating carrier frame at the actual carrier speed w (docs/dynamics.md): Coriolis
+        // 2 m w (v_y, -v_x), centrifugal m w^2 (x + r, y); for a planet the carrier feels the
+        // reaction -2 m r_c w zeta' of the Coriolis force on its radial motion.
+        for fr in &self.asm.frames {
+            let w = v[at(fr.carrier)];
+            let w2 = w * w;
+            let mut carrier_torque = 0.0;
+            for b in &fr.bodies {
+                let (x, y) = (at(b.x), at(b.y));
+                let (vx, vy) = (v[x], v[y]);
+                f[x] += b.mass * (2.0 * w * vy + w2 * (q[x] + b.radius));
+                f[y] += b.mass * (-2.0 * w * vx + w2 * q[y]);
+                carrier_torque -= 2.0 * b.mass * b.radius * w * vx;
+            }
+            f[at(fr.carrier)] += carrier_torque;
+        }
+        let l = &self.asm.layout;
+        if self.drive == Drive::Torque {
+            f[at(l.drive)] += inputs.input_torque;
+        }
+        f[at(l.load)] -= inputs.load_torque * (v[at(l.load)] / BRAKE_SMOOTHING_SPEED).tanh();
+    }
+
+    /// Accelerations at (s.q, s.v) into `s.a` (`window` as in `forces`).
+    #[inline]
+    pub fn accelerations(&self, inputs: &Inputs, window: f64, s: &mut Scratch) {
+        self.forces(inputs, window, s);
+        self.minv.mul(&s.force, &mut s.a);
+    }
+
+    /// Accelerations at (q, v) into `a`, stiffnesses at the point, through a fresh scratch (not
+    /// for the stepping loop).
+    pub fn accelerations_of(&self, inputs: &Inputs, q: &[f64], v: &[f64], a: &mut [f64]) {
+        let mut s = self.new_scratch();
+        s.load(q, v, a);
+        self.accelerations(inputs, 0.0, &mut s);
+        a.copy_from_slice(&s.a[..a.len()]);
+    }
+}
