@@ -3,7 +3,10 @@
 mod dynamics_common;
 use dynamics_common::*;
 use gearbox_model::description::{CrackLevel, GearboxDescription};
-use gearbox_model::dynamics::{Drive, Inputs, Model, ModelOptions, State, StepError};
+use gearbox_model::dynamics::{
+    Body, Divergence, Drive, Inputs, Model, ModelError, ModelOptions, Motion, SpringName, State,
+    StepError,
+};
 
 /// Damping off everywhere, brake off, torque drive with no torque: a free system.
 fn free_model(step_fraction: f64) -> Model {
@@ -153,6 +156,15 @@ fn an_unstable_step_is_reported_as_divergence() {
         Err(StepError::Diverged { time, cause }) => {
             println!("diverged at {time} s: {cause}");
             assert!(time > 0.0);
+            // The message names the body or spring, never a coordinate number (issue 16).
+            let text = cause.to_string();
+            assert!(!text.contains("coordinate"), "{text}");
+            assert!(
+                ["sun", "ring", "carrier", "planet", "rotor", "shaft"]
+                    .iter()
+                    .any(|body| text.contains(body)),
+                "{text}"
+            );
             // The state is left as it was before the failed step.
             assert_eq!(s, last_good);
         }
@@ -172,7 +184,31 @@ fn absurd_load_is_reported_as_divergence() {
     let mut s = m.initial_state(&absurd);
     let mut out = m.new_outputs();
     let r = m.advance(&mut s, &absurd, STEP, &mut out);
-    assert!(matches!(r, Err(StepError::Diverged { .. })), "{r:?}");
+    // The static deflection puts the springs far beyond 0.1 mm; the check names the first it
+    // finds (the stage-1 sun's bearing, deflected by the sun's mesh forces).
+    match r {
+        Err(StepError::Diverged {
+            cause:
+                Divergence::Deflection {
+                    spring,
+                    deflection,
+                    limit,
+                },
+            ..
+        }) => {
+            println!("{spring} deflects by {deflection:e} > {limit:e}");
+            assert!(deflection.abs() > limit);
+            assert_eq!(
+                spring,
+                SpringName::Bearing {
+                    body: Body::Sun { stage: 0 },
+                    motion: Motion::X
+                }
+            );
+            assert_eq!(spring.to_string(), "the x bearing of the stage-1 sun");
+        }
+        other => panic!("expected a spring deflecting too far, got {other:?}"),
+    }
 }
 
 #[test]
@@ -181,20 +217,30 @@ fn bad_steps_are_refused() {
     let mut s = m.initial_state(&inputs());
     let mut out = m.new_outputs();
     for h in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
-        assert!(matches!(
-            m.advance(&mut s, &inputs(), h, &mut out),
-            Err(StepError::BadStep { .. })
-        ));
+        match m.advance(&mut s, &inputs(), h, &mut out) {
+            Err(e @ StepError::BadStep { step }) => {
+                assert!(step.to_bits() == h.to_bits());
+                assert!(e.to_string().contains("communication step"), "{e}");
+            }
+            other => panic!("{h}: expected a bad step, got {other:?}"),
+        }
     }
+    let n = s.q.len();
     let mut short = s.clone();
     short.q.pop();
-    assert!(matches!(
+    assert_eq!(
         m.advance(&mut short, &inputs(), STEP, &mut out),
         Err(StepError::StateSize {
-            got: _,
-            expected: _
+            got: n - 1,
+            expected: n
         })
-    ));
+    );
+    for h in [0.0, -1e-6, f64::NAN] {
+        match m.set_internal_step(h) {
+            Err(ModelError::BadInternalStep { step }) => assert!(step.to_bits() == h.to_bits()),
+            other => panic!("{h}: expected a bad internal step, got {other:?}"),
+        }
+    }
 }
 
 #[test]

@@ -88,7 +88,10 @@ pub enum Divergence {
         quantity: &'static str,
     },
     /// A spring deflects beyond what the gears could carry.
-    #[error("{spring} deflects by {deflection:e} (more than the plausible {limit:e})")]
+    #[error(
+        "{spring} deflects by {deflection:e} {unit} (more than the plausible {limit:e} {unit})",
+        unit = .spring.deflection_unit()
+    )]
     Deflection {
         spring: SpringName,
         deflection: f64,

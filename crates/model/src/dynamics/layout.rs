@@ -166,6 +166,22 @@ pub enum SpringName {
     OutputShaft,
 }
 
+impl SpringName {
+    /// The unit of the spring's deflection: m along a line (meshes, bearings), rad for a twist
+    /// (the ring's torsional support, the shafts).
+    pub fn deflection_unit(&self) -> &'static str {
+        match self {
+            SpringName::Mesh { .. }
+            | SpringName::Bearing { .. }
+            | SpringName::PlanetBearing { .. } => "m",
+            SpringName::RingTorsionalSupport { .. }
+            | SpringName::InputShaft
+            | SpringName::InterstageShaft { .. }
+            | SpringName::OutputShaft => "rad",
+        }
+    }
+}
+
 impl std::fmt::Display for SpringName {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let axis = |m: Motion| match m {
@@ -186,7 +202,12 @@ impl std::fmt::Display for SpringName {
                 stage + 1
             ),
             SpringName::Bearing { body, motion } => {
-                write!(f, "the {} support of {body}", axis(motion))
+                let kind = if matches!(body, Body::Ring { .. }) {
+                    "support"
+                } else {
+                    "bearing"
+                };
+                write!(f, "the {} {kind} of {body}", axis(motion))
             }
             SpringName::RingTorsionalSupport { stage } => {
                 write!(f, "the torsional support of the stage-{} ring", stage + 1)
