@@ -196,7 +196,7 @@ impl std::fmt::Display for SpringName {
                 ring,
             } => write!(
                 f,
-                "the {}-planet {} mesh of stage {}",
+                "the {}-planet mesh of planet {} of stage {}",
                 if ring { "ring" } else { "sun" },
                 planet + 1,
                 stage + 1
@@ -310,5 +310,36 @@ mod tests {
         }
         let c = l.coordinate(l.stages[1].planet(2)[0]).unwrap();
         assert_eq!(c.to_string(), "planet 3 of stage 2 (radial translation)");
+    }
+
+    #[test]
+    fn springs_are_named_with_their_unit() {
+        let mesh = SpringName::Mesh {
+            stage: 0,
+            planet: 2,
+            ring: true,
+        };
+        assert_eq!(
+            mesh.to_string(),
+            "the ring-planet mesh of planet 3 of stage 1"
+        );
+        assert_eq!(mesh.deflection_unit(), "m");
+        let bearing = SpringName::PlanetBearing {
+            stage: 1,
+            planet: 0,
+            motion: Motion::Y,
+        };
+        assert_eq!(
+            bearing.to_string(),
+            "the tangential bearing of planet 1 of stage 2"
+        );
+        let support = SpringName::Bearing {
+            body: Body::Ring { stage: 0 },
+            motion: Motion::X,
+        };
+        assert_eq!(support.to_string(), "the x support of the stage-1 ring");
+        let shaft = SpringName::InterstageShaft { to: 1 };
+        assert_eq!(shaft.to_string(), "the shaft from stage 1 to stage 2");
+        assert_eq!(shaft.deflection_unit(), "rad");
     }
 }
