@@ -46,6 +46,48 @@ impl Scratch {
         v.copy_from_slice(&self.v[..v.len()]);
         a.copy_from_slice(&self.a[..a.len()]);
     }
+
+    /// The buffers borrowed one by one (`Buffers`).
+    pub fn buffers(&mut self) -> Buffers<'_> {
+        Buffers {
+            q: &mut self.q,
+            v: &mut self.v,
+            a: &mut self.a,
+            k: &mut self.k,
+            force: &mut self.force,
+            spring_force: &mut self.spring_force,
+        }
+    }
+}
+
+/// The scratch's buffers as separate references, passed by value to an evaluation (and on to
+/// `forces` one by one): the stepping loop then keeps each buffer's address across the
+/// evaluations, and the compiler knows the buffers are distinct. Through `&mut Scratch` it
+/// reloaded the addresses after every evaluation and re-checked their overlap before the
+/// substep's Verlet pass, 28 instructions per substep (callgrind, docs/performance.md).
+#[derive(Debug)]
+pub struct Buffers<'a> {
+    pub q: &'a mut [f64; CAPACITY],
+    pub v: &'a mut [f64; CAPACITY],
+    pub a: &'a mut [f64; CAPACITY],
+    pub k: &'a mut [f64; CAPACITY],
+    pub force: &'a mut [f64; CAPACITY],
+    pub spring_force: &'a mut [f64; CAPACITY],
+}
+
+impl Buffers<'_> {
+    /// The same buffers for one more call.
+    #[inline(always)]
+    pub fn reborrow(&mut self) -> Buffers<'_> {
+        Buffers {
+            q: self.q,
+            v: self.v,
+            a: self.a,
+            k: self.k,
+            force: self.force,
+            spring_force: self.spring_force,
+        }
+    }
 }
 
 /// The state-independent part of a model and the evaluation of its right-hand side.
@@ -127,20 +169,20 @@ impl RightHandSide {
         }
     }
 
-    /// Generalised forces at (s.q, s.v) into `s.force` (springs, rotating frame, torques), the
-    /// mesh stiffnesses averaged over the substep of `window` seconds the evaluation stands for
-    /// (0: read at the point; `MeshLookup::update`).
+    /// Generalised forces at (q, v) into `force` (springs, rotating frame, torques), each
+    /// spring's force into `spring_force` and its stiffness into `k`, the mesh stiffnesses
+    /// averaged over the substep of `window` seconds the evaluation stands for (0: read at the
+    /// point; `MeshLookup::update`).
     #[inline]
-    pub fn forces(&self, inputs: &Inputs, window: f64, s: &mut Scratch) {
-        let Scratch {
-            q,
-            v,
-            k,
-            force,
-            spring_force,
-            ..
-        } = s;
-        let (q, v): (&[f64; CAPACITY], &[f64; CAPACITY]) = (q, v);
+    pub fn forces(
+        &self,
+        inputs: &Inputs,
+        window: f64,
+        (q, v): (&[f64; CAPACITY], &[f64; CAPACITY]),
+        k: &mut [f64; CAPACITY],
+        force: &mut [f64; CAPACITY],
+        spring_force: &mut [f64; CAPACITY],
+    ) {
         self.update_meshes(q, v, window, k);
         force[..self.asm.layout.len].fill(0.0);
         self.asm.springs.add_forces(k, q, v, force, spring_force);
@@ -168,11 +210,11 @@ impl RightHandSide {
         f[at(l.load)] -= inputs.load_torque * (v[at(l.load)] / BRAKE_SMOOTHING_SPEED).tanh();
     }
 
-    /// Accelerations at (s.q, s.v) into `s.a` (`window` as in `forces`).
+    /// Accelerations at (b.q, b.v) into `b.a` (`window` as in `forces`).
     #[inline]
-    pub fn accelerations(&self, inputs: &Inputs, window: f64, s: &mut Scratch) {
-        self.forces(inputs, window, s);
-        self.minv.mul(&s.force, &mut s.a);
+    pub fn accelerations(&self, inputs: &Inputs, window: f64, b: Buffers<'_>) {
+        self.forces(inputs, window, (b.q, b.v), b.k, b.force, b.spring_force);
+        self.minv.mul(b.force, b.a);
     }
 
     /// Accelerations at (q, v) into `a`, stiffnesses at the point, through a fresh scratch (not
@@ -180,7 +222,7 @@ impl RightHandSide {
     pub fn accelerations_of(&self, inputs: &Inputs, q: &[f64], v: &[f64], a: &mut [f64]) {
         let mut s = self.new_scratch();
         s.load(q, v, a);
-        self.accelerations(inputs, 0.0, &mut s);
+        self.accelerations(inputs, 0.0, s.buffers());
         a.copy_from_slice(&s.a[..a.len()]);
     }
 }

@@ -30,11 +30,12 @@ impl Model {
             return Err(StepError::BadStep { step: h });
         }
         let n = self.rhs.asm.layout.len;
-        if let Some(got) = [state.q.len(), state.v.len(), state.a.len()]
-            .into_iter()
-            .find(|&len| len != n)
-        {
-            return Err(StepError::StateSize { got, expected: n });
+        if state.q.len() != n || state.v.len() != n || state.a.len() != n {
+            let got = [state.q.len(), state.v.len(), state.a.len()];
+            return Err(StepError::StateSize {
+                got: got.into_iter().find(|&len| len != n).unwrap_or(n),
+                expected: n,
+            });
         }
         let subs = (h / self.h_max).ceil().max(1.0);
         if subs > MAX_SUBSTEPS {
@@ -54,22 +55,23 @@ impl Model {
         let half = 0.5 * dt;
         let sc = &mut self.scratch;
         sc.load(&state.q, &state.v, &state.a);
+        let mut b = sc.buffers();
         // Kick-drift-kick with the closing half kick of each substep fused with the opening one
         // of the next (a full kick), and that kick with the next drift: one pass over the
         // coordinates per substep. Each evaluation stands for one substep (its window).
         let steps = subs as u64;
-        for ((qi, vi), ai) in sc.q[..n].iter_mut().zip(&mut sc.v[..n]).zip(&sc.a[..n]) {
+        for ((qi, vi), ai) in b.q[..n].iter_mut().zip(&mut b.v[..n]).zip(&b.a[..n]) {
             *vi += half * ai;
             *qi += dt * *vi;
         }
         for i in 1..=steps {
-            self.rhs.accelerations(inputs, dt, sc);
+            self.rhs.accelerations(inputs, dt, b.reborrow());
             if i == steps {
-                for (vi, ai) in sc.v[..n].iter_mut().zip(&sc.a[..n]) {
+                for (vi, ai) in b.v[..n].iter_mut().zip(&b.a[..n]) {
                     *vi += half * ai;
                 }
             } else {
-                for ((qi, vi), ai) in sc.q[..n].iter_mut().zip(&mut sc.v[..n]).zip(&sc.a[..n]) {
+                for ((qi, vi), ai) in b.q[..n].iter_mut().zip(&mut b.v[..n]).zip(&b.a[..n]) {
                     *vi += dt * ai;
                     *qi += dt * *vi;
                 }
@@ -96,7 +98,7 @@ impl Model {
         }
         self.scratch.load(&state.q, &state.v, &state.a);
         // The state's own instant: stiffnesses at the point (no substep to average over).
-        self.rhs.accelerations(inputs, 0.0, &mut self.scratch);
+        self.rhs.accelerations(inputs, 0.0, self.scratch.buffers());
         self.scratch.store(&mut state.q, &mut state.v, &mut state.a);
     }
 
