@@ -5,7 +5,6 @@
 use super::interface::{Inputs, State};
 use super::linearised::linearise;
 use super::model::Model;
-use super::right_hand_side::BRAKE_SMOOTHING_SPEED;
 use nalgebra::DVector;
 
 impl Model {
@@ -46,7 +45,7 @@ impl Model {
             .collect();
         let kk = lin.stiffness.select_rows(&pos).select_columns(&pos);
         let mut f = vec![0.0; n];
-        f[l.load] -= inputs.load_torque * (v[l.load] / BRAKE_SMOOTHING_SPEED).tanh();
+        f[l.load] += rhs.load.on_load_rotor(inputs.load_torque, v[l.load]);
         for (fr, &w) in asm.frames.iter().zip(&speeds) {
             for b in &fr.bodies {
                 f[b.x] += b.mass * w * w * b.radius;

@@ -19,6 +19,22 @@ pub enum Drive {
 pub struct ModelOptions {
     pub fidelity: Fidelity,
     pub drive: Drive,
+    /// How `Inputs::load_torque` acts on the load rotor.
+    pub load: LoadConvention,
+}
+
+/// How `Inputs::load_torque` acts on the load rotor (the torque laws: `ports.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum LoadConvention {
+    /// A brake commanded by its torque: it opposes the rotation whatever the direction,
+    /// -T tanh(w / BRAKE_SMOOTHING_SPEED) on the load rotor. A negative T drives along the
+    /// rotation.
+    #[default]
+    Brake,
+    /// A power bond, for a load model that computes its torque from the speed it receives (a
+    /// fan, a generator, a vehicle): -T on the load rotor as given. Positive T opposes positive
+    /// rotation; a negative T drives the shaft (an overrunning load).
+    Signed,
 }
 
 impl Default for ModelOptions {
@@ -26,6 +42,7 @@ impl Default for ModelOptions {
         ModelOptions {
             fidelity: Fidelity::Flexible,
             drive: Drive::Speed,
+            load: LoadConvention::Brake,
         }
     }
 }
@@ -37,8 +54,15 @@ pub struct Inputs {
     pub input_speed: f64,
     /// N.m, used in `Drive::Torque`.
     pub input_torque: f64,
-    /// N.m, brake torque on the load, opposing its rotation.
+    /// N.m, the load's torque against the rotation of the load rotor (`LoadConvention`).
     pub load_torque: f64,
+    /// N.m.s/rad, d(input_torque)/dw of the drive at the drive rotor's speed, used in
+    /// `Drive::Torque`: within a step the drive torque is input_torque + input_torque_slope
+    /// (w - w_0), w_0 the speed at the start of the step (`ports`). 0: held.
+    pub input_torque_slope: f64,
+    /// N.m.s/rad, d(load_torque)/dw of the load at the load rotor's speed: within a step the
+    /// load torque is load_torque + load_torque_slope (w - w_0). 0: held.
+    pub load_torque_slope: f64,
 }
 
 /// Everything that evolves in time: plain data, so an FMU can copy and serialize it.

@@ -11,19 +11,20 @@
 //! 1. `interface`: options, inputs, state, outputs, energy (plain data).
 //! 2. `buffers`: the stepping loop's fixed-length buffers and their index helpers.
 //! 3. `layout`: where each coordinate sits in the state; names of bodies, coordinates, springs.
-//! 4. `error`: why a model could not be built and why a step failed.
-//! 5. `bodies`: masses, inertias and radii of each stage's bodies.
-//! 6. `sparse_rows`: the inverse mass matrix as sparse rows, and its product.
-//! 7. `springs`: the springs with constant gradients, their forces and matrices.
-//! 8. `meshes`: the time-varying mesh springs and their curves from the stiffness tables.
-//! 9. `mesh_lookup`: the mesh curves laid out for the stepping loop (interpolation, window mean).
-//! 10. `assembly`: mass matrix, rotating frames, springs and meshes of a description, in steps.
-//! 11. `right_hand_side`: the forces and accelerations of a state (the stepping loop's work).
-//! 12. `linearised`: the linearised matrices M, K, C, G and the undamped modes at rest.
-//! 13. `stability`: the stability limit of the internal step and the internal step.
-//! 14. `model`: `Model`, its construction, settings and queries.
-//! 15. `initial`: `Model::initial_state`.
-//! 16. `stepping`: `Model::advance` and `Model::refresh`.
+//! 4. `ports`: the drive and load torques as a master exchanges them (slopes, load convention).
+//! 5. `error`: why a model could not be built and why a step failed.
+//! 6. `bodies`: masses, inertias and radii of each stage's bodies.
+//! 7. `sparse_rows`: the inverse mass matrix as sparse rows, and its product.
+//! 8. `springs`: the springs with constant gradients, their forces and matrices.
+//! 9. `meshes`: the time-varying mesh springs and their curves from the stiffness tables.
+//! 10. `mesh_lookup`: the mesh curves laid out for the stepping loop (interpolation, window mean).
+//! 11. `assembly`: mass matrix, rotating frames, springs and meshes of a description, in steps.
+//! 12. `right_hand_side`: the forces and accelerations of a state (the stepping loop's work).
+//! 13. `linearised`: the linearised matrices M, K, C, G and the undamped modes at rest.
+//! 14. `stability`: the stability limit of the internal step and the internal step.
+//! 15. `model`: `Model`, its construction, settings and queries.
+//! 16. `initial`: `Model::initial_state`.
+//! 17. `stepping`: `Model::advance` and `Model::refresh`.
 
 mod assembly;
 mod bodies;
@@ -36,6 +37,7 @@ pub mod linearised;
 mod mesh_lookup;
 mod meshes;
 mod model;
+mod ports;
 mod right_hand_side;
 mod sparse_rows;
 mod springs;
@@ -46,10 +48,10 @@ pub use crate::stiffness::Fidelity;
 pub use assembly::{default_carrier_pin, default_sun_hub_torsional};
 pub use bodies::StageBodies;
 pub use error::{Divergence, ModelError, StepError};
-pub use interface::{Drive, Energy, Inputs, ModelOptions, Outputs, State};
+pub use interface::{Drive, Energy, Inputs, LoadConvention, ModelOptions, Outputs, State};
 pub use layout::{Body, Coordinate, Layout, Motion, SpringName, StageDofs};
 pub use model::Model;
-pub use right_hand_side::BRAKE_SMOOTHING_SPEED;
+pub use ports::{Exchange, BRAKE_SMOOTHING_SPEED};
 pub use stability::STEP_SAFETY;
 
 #[cfg(test)]

@@ -107,7 +107,7 @@ impl Model {
         for (i, b) in asm.bodies.iter().enumerate() {
             b.check(i)?;
         }
-        let rhs = RightHandSide::new(asm, tables, options.drive)?;
+        let rhs = RightHandSide::new(asm, tables, options.drive, options.load)?;
         let limits = stability::step_limit(&stiffest(&rhs.asm))?;
         let scratch = rhs.new_scratch();
         let n = rhs.asm.layout.len;

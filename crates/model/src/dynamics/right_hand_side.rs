@@ -5,19 +5,13 @@
 use super::assembly::Assembly;
 use super::buffers::{at, buf, Buf, CAPACITY};
 use super::error::ModelError;
-use super::interface::{Drive, Inputs};
+use super::interface::{Drive, Inputs, LoadConvention};
 use super::mesh_lookup::MeshLookup;
+use super::ports::Exchange;
 use super::sparse_rows::SparseRows;
 use crate::cholesky::CholeskyFactor;
 use crate::stiffness::StageTables;
 use nalgebra::DMatrix;
-
-/// Angular speed, rad/s, below which the brake torque fades out: the brake torque is
-/// -T tanh(omega / BRAKE_SMOOTHING_SPEED), a smooth sign that keeps standstill and reversal
-/// well posed. 0.1 rad/s is 1.5 % of the output speed at 30 Hz input, and keeps the brake's
-/// equivalent damping T / omega_0 far below the stability limit of the internal step
-/// (assumed; see docs/dynamics.md).
-pub const BRAKE_SMOOTHING_SPEED: f64 = 0.1;
 
 /// Scratch of the stepping loop: the state being stepped and one evaluation's results, in
 /// fixed-length buffers (entries past the model's size stay 0).
@@ -98,6 +92,7 @@ pub struct RightHandSide {
     /// Inverse mass matrix; the prescribed drive's row is empty (it does not accelerate).
     pub minv: SparseRows,
     pub drive: Drive,
+    pub load: LoadConvention,
     /// Use each mesh's cycle-mean stiffness instead of the tables (energy checks, modes).
     pub mean_mesh: bool,
     /// The mesh curves in the stepping loop's layout (rebuild after changing a curve).
@@ -107,7 +102,12 @@ pub struct RightHandSide {
 impl RightHandSide {
     /// Precomputes M^-1 over the free coordinates (the prescribed drive's row and column stay
     /// empty) and the mesh lookup.
-    pub fn new(asm: Assembly, tables: Vec<StageTables>, drive: Drive) -> Result<Self, ModelError> {
+    pub fn new(
+        asm: Assembly,
+        tables: Vec<StageTables>,
+        drive: Drive,
+        load: LoadConvention,
+    ) -> Result<Self, ModelError> {
         let free = asm.free();
         let mf = asm.mass.select_rows(&free).select_columns(&free);
         let inv = CholeskyFactor::new(&mf, "mass matrix")?.inverse();
@@ -124,6 +124,7 @@ impl RightHandSide {
             asm,
             tables,
             drive,
+            load,
             mean_mesh: false,
         })
     }
@@ -169,14 +170,15 @@ impl RightHandSide {
         }
     }
 
-    /// Generalised forces at (q, v) into `force` (springs, rotating frame, torques), each
-    /// spring's force into `spring_force` and its stiffness into `k`, the mesh stiffnesses
-    /// averaged over the substep of `window` seconds the evaluation stands for (0: read at the
-    /// point; `MeshLookup::update`).
+    /// Generalised forces at (q, v) into `force` (springs, rotating frame, the drive and load
+    /// torques of `inputs` about the step's `exchange` speeds, `ports`), each spring's force
+    /// into `spring_force` and its stiffness into `k`, the mesh stiffnesses averaged over the
+    /// substep of `window` seconds the evaluation stands for (0: read at the point;
+    /// `MeshLookup::update`).
     #[inline]
     pub fn forces(
         &self,
-        inputs: &Inputs,
+        (inputs, exchange): (&Inputs, &Exchange),
         window: f64,
         (q, v): (&[f64; CAPACITY], &[f64; CAPACITY]),
         k: &mut [f64; CAPACITY],
@@ -205,15 +207,26 @@ impl RightHandSide {
         }
         let l = &self.asm.layout;
         if self.drive == Drive::Torque {
-            f[at(l.drive)] += inputs.input_torque;
+            let w = v[at(l.drive)];
+            f[at(l.drive)] += inputs.drive_torque_at(w, exchange);
         }
-        f[at(l.load)] -= inputs.load_torque * (v[at(l.load)] / BRAKE_SMOOTHING_SPEED).tanh();
+        let w = v[at(l.load)];
+        f[at(l.load)] += self
+            .load
+            .on_load_rotor(inputs.load_torque_at(w, exchange), w);
     }
 
     /// Accelerations at (b.q, b.v) into `b.a` (`window` as in `forces`).
     #[inline]
-    pub fn accelerations(&self, inputs: &Inputs, window: f64, b: Buffers<'_>) {
-        self.forces(inputs, window, (b.q, b.v), b.k, b.force, b.spring_force);
+    pub fn accelerations(&self, inputs: &Inputs, exchange: &Exchange, window: f64, b: Buffers<'_>) {
+        self.forces(
+            (inputs, exchange),
+            window,
+            (b.q, b.v),
+            b.k,
+            b.force,
+            b.spring_force,
+        );
         self.minv.mul(b.force, b.a);
     }
 
@@ -222,7 +235,8 @@ impl RightHandSide {
     pub fn accelerations_of(&self, inputs: &Inputs, q: &[f64], v: &[f64], a: &mut [f64]) {
         let mut s = self.new_scratch();
         s.load(q, v, a);
-        self.accelerations(inputs, 0.0, s.buffers());
+        let exchange = Exchange::of(&self.asm.layout, v);
+        self.accelerations(inputs, &exchange, 0.0, s.buffers());
         a.copy_from_slice(&s.a[..a.len()]);
     }
 }

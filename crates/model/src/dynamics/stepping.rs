@@ -8,6 +8,7 @@
 use super::error::{Divergence, StepError};
 use super::interface::{Drive, Inputs, Outputs, State};
 use super::model::Model;
+use super::ports::Exchange;
 
 /// Largest plausible angular speed of any body, rad/s (about 95 000 rpm).
 const ABSURD_SPEED: f64 = 1e4;
@@ -51,6 +52,8 @@ impl Model {
         if self.options.drive == Drive::Speed {
             state.v[drive] = inputs.input_speed;
         }
+        // The speeds the master passed on to the drive and the load at the start of the step.
+        let exchange = Exchange::of(&self.rhs.asm.layout, &state.v);
         let dt = h / subs;
         let half = 0.5 * dt;
         let sc = &mut self.scratch;
@@ -65,7 +68,7 @@ impl Model {
             *qi += dt * *vi;
         }
         for i in 1..=steps {
-            self.rhs.accelerations(inputs, dt, b.reborrow());
+            self.rhs.accelerations(inputs, &exchange, dt, b.reborrow());
             if i == steps {
                 for (vi, ai) in b.v[..n].iter_mut().zip(&b.a[..n]) {
                     *vi += half * ai;
@@ -97,8 +100,10 @@ impl Model {
             state.v[self.rhs.asm.layout.drive] = inputs.input_speed;
         }
         self.scratch.load(&state.q, &state.v, &state.a);
+        let exchange = Exchange::of(&self.rhs.asm.layout, &state.v);
         // The state's own instant: stiffnesses at the point (no substep to average over).
-        self.rhs.accelerations(inputs, 0.0, self.scratch.buffers());
+        self.rhs
+            .accelerations(inputs, &exchange, 0.0, self.scratch.buffers());
         self.scratch.store(&mut state.q, &mut state.v, &mut state.a);
     }
 
