@@ -142,17 +142,19 @@ pub fn mean_mesh_stiffness(table: &PairTable) -> f64 {
     h * (inner + 0.5 * (table.samples[0] + table.samples[n]))
 }
 
-/// The healthy mesh stiffness, N/m, at the points of one mesh cycle where its extremes lie: the
-/// mesh curve is piecewise linear with jumps where a pair enters or leaves, so its supremum and
-/// infimum are at a sample point of one of the pairs or just before a pair leaves.
+/// The healthy mesh stiffness over one mesh cycle at the points where its extremes lie, N/m.
+/// The mesh curve is piecewise linear with jumps where a pair enters or leaves; its supremum
+/// and infimum are at a sample point of one of the pairs or just before a pair leaves, so those
+/// points are evaluated.
 fn mesh_stiffness_at_extreme_points(table: &PairTable) -> impl Iterator<Item = f64> + '_ {
     let n = table.samples.len() - 1;
     let eps = table.contact_ratio;
+    let healthy = |_: i64| false;
     (0..=n).flat_map(move |i| {
         let x = (eps * i as f64 / n as f64).rem_euclid(1.0);
         // Just before the sample (a pair leaving at sigma = eps is still in contact there).
         let before = (x - 1e-12 * eps).rem_euclid(1.0);
-        [x, before].map(|x| table.mesh(x, table, |_| false))
+        [x, before].map(|x| table.mesh(x, table, healthy))
     })
 }
 
