@@ -8,7 +8,9 @@
 //! roots z^2 - z + c h / J = 0 leave the unit circle at c h / J = 1. With the slope as an input,
 //! the torque is linearised about the speed at the start of the step,
 //!
-//!     T(w) = T_exchanged + slope (w - w_0),
+//! ```text
+//! T(w) = T_exchanged + slope (w - w_0),
+//! ```
 //!
 //! and applied at the speed of each substep, so that the load is integrated implicitly in the
 //! model's own substeps: the interface-Jacobian coupling of Sadjina, Kyllingstad, Rindarøy,
@@ -17,9 +19,8 @@
 //! coupling", Math. Comput. Model. Dyn. Syst. 6 (2000). For a load linear in the speed the
 //! linearisation is exact and the coupling delay vanishes (docs/coupling.md, "Stiff loads").
 
+use super::interface::{Inputs, LoadConvention};
 use super::layout::Layout;
-use super::Inputs;
-use serde::{Deserialize, Serialize};
 
 /// Angular speed, rad/s, below which a brake's torque fades out: the brake torque is
 /// -T tanh(omega / BRAKE_SMOOTHING_SPEED), a smooth sign that keeps standstill and reversal
@@ -27,20 +28,6 @@ use serde::{Deserialize, Serialize};
 /// equivalent damping T / omega_0 far below the stability limit of the internal step
 /// (assumed; see docs/dynamics.md).
 pub const BRAKE_SMOOTHING_SPEED: f64 = 0.1;
-
-/// How `Inputs::load_torque` acts on the load rotor.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum LoadConvention {
-    /// A brake commanded by its torque: it opposes the rotation whatever the direction,
-    /// -T tanh(w / BRAKE_SMOOTHING_SPEED) on the load rotor. A negative T drives along the
-    /// rotation.
-    #[default]
-    Brake,
-    /// A power bond, for a load model that computes its torque from the speed it receives (a
-    /// fan, a generator, a vehicle): -T on the load rotor as given. Positive T opposes positive
-    /// rotation; a negative T drives the shaft (an overrunning load).
-    Signed,
-}
 
 impl LoadConvention {
     /// The torque that the load puts on the load rotor turning at `w`, for a load torque `t`.
