@@ -3,14 +3,94 @@
 use crate::coupling_watch::CouplingWatch;
 use crate::model_description::{vr, VARIABLES};
 use fmi2::number::Num;
-use fmi2::uri;
+use fmi2::uri::{self, UriError};
 use fmi2::variables::Values;
-use fmi2::{FmuModel, Notice, ResourceDir};
-use gearbox_model::description::{CrackLevel, GearboxDescription};
+use fmi2::{FmuModel, Notice, ResourceDir, ResourceError};
+use gearbox_model::description::{CrackLevel, DescriptionError, GearboxDescription};
 use gearbox_model::dynamics::{
-    Drive, Fidelity, Inputs, LoadConvention, Model, ModelOptions, Outputs, State,
+    Drive, Fidelity, Inputs, LoadConvention, Model, ModelError, ModelOptions, Outputs, State,
+    StepError,
 };
 use serde::{Deserialize, Serialize};
+
+/// Why the gearbox FMU refused a call; each variant names the parameter, file or state part at
+/// fault. The FMI layer logs the text.
+#[derive(Debug, thiserror::Error)]
+pub enum GearboxError {
+    #[error("the built-in gearbox (gearbox_file is empty): {0}")]
+    BuiltIn(#[source] DescriptionError),
+    #[error("gearbox_file is empty, so the gearbox is read from resources/gearbox.toml, but {0}")]
+    NoResources(#[source] ResourceError),
+    #[error("gearbox_file: {0}")]
+    GearboxFileUri(#[source] UriError),
+    #[error("gearbox_file: {0}")]
+    GearboxFile(#[source] DescriptionError),
+    #[error("the gearbox has {stages} stage(s); this FMU's outputs name two carriers")]
+    StageCount { stages: usize },
+    #[error("drive_mode must be 1 or 2, got {0}")]
+    DriveMode(i32),
+    #[error("load_convention must be 1 or 2, got {0}")]
+    LoadConvention(i32),
+    #[error("load_torque_slope = {slope:e} N.m.s/rad is above {limit:e}, the most the internal step takes with load_inertia {load_inertia:e} kg.m^2 (load_inertia / internal step); a load this stiff needs a heavier load rotor in the gearbox file")]
+    LoadSlope {
+        slope: f64,
+        limit: f64,
+        load_inertia: f64,
+    },
+    #[error("input_torque_slope = {slope:e} N.m.s/rad is below -{limit:e}, the most the internal step takes with drive_inertia {drive_inertia:e} kg.m^2 (drive_inertia / internal step)")]
+    InputSlope {
+        slope: f64,
+        limit: f64,
+        drive_inertia: f64,
+    },
+    #[error("cannot build the gearbox model: {0}")]
+    Build(#[source] ModelError),
+    #[error("crack: {0}")]
+    Crack(#[source] ModelError),
+    #[error("gearbox_file \"{file}\" is a relative path and no resource location was given to resolve it against (use an absolute path or a file:// URI)")]
+    RelativeWithoutResources { file: String },
+    #[error(
+        "gearbox_file \"{file}\" is a relative path, resolved against resources/, but {source}"
+    )]
+    RelativeBadResources {
+        file: String,
+        #[source]
+        source: ResourceError,
+    },
+    /// A divergence names the inputs it ran with (issue 14, finding 8).
+    #[error("initial outputs with {inputs}: {source}")]
+    InitialOutputs {
+        inputs: InputsAt,
+        #[source]
+        source: StepError,
+    },
+    #[error("{source} (with {inputs})")]
+    Step {
+        inputs: InputsAt,
+        #[source]
+        source: StepError,
+    },
+    /// A communication step above `MAX_SUBSTEPS_PER_STEP` internal steps (issue 14, finding 11).
+    #[error("communicationStepSize {} s needs {} internal steps of {} s; one fmi2DoStep takes at most {} (a step of at most {} s with this gearbox): split the step", Num(*h), Num(*substeps), Num(*internal_step), Num(MAX_SUBSTEPS_PER_STEP), Num(MAX_SUBSTEPS_PER_STEP * internal_step))]
+    StepTooLong {
+        h: f64,
+        substeps: f64,
+        internal_step: f64,
+    },
+    /// A restored FMU state that does not fit the built gearbox.
+    #[error("its model state {part} has {found} coordinates, this gearbox has {expected}")]
+    StateSize {
+        part: &'static str,
+        found: usize,
+        expected: usize,
+    },
+    #[error("its model state {part} holds a non-finite number")]
+    StateNotFinite { part: &'static str },
+    #[error("its model time or drive angle is not finite")]
+    StateClockNotFinite,
+    #[error("its outputs do not fit this gearbox")]
+    StateOutputs,
+}
 
 /// The gearbox model with its state, inputs and outputs of the current step.
 pub struct GearboxFmu {
@@ -54,39 +134,38 @@ pub const MAX_SUBSTEPS_PER_STEP: f64 = 1e7;
 /// description compiled in). A relative path is resolved against `resources/`, never against
 /// the host's working directory (which the FMU does not know and should not depend on); without
 /// a resource location it is refused.
-fn load_description(file: &str, resources: &ResourceDir) -> Result<GearboxDescription, String> {
+fn load_description(
+    file: &str,
+    resources: &ResourceDir,
+) -> Result<GearboxDescription, GearboxError> {
     if file.is_empty() {
         return match resources {
-            Ok(Some(dir)) => {
-                let path = dir.join("gearbox.toml");
-                GearboxDescription::from_file(&path)
-                    .map_err(|e| format!("the built-in gearbox (gearbox_file is empty): {e}"))
-            }
+            Ok(Some(dir)) => GearboxDescription::from_file(&dir.join("gearbox.toml"))
+                .map_err(GearboxError::BuiltIn),
             Ok(None) => Ok(GearboxDescription::paper()),
-            Err(e) => Err(format!(
-                "gearbox_file is empty, so the gearbox is read from resources/gearbox.toml, but {e}"
-            )),
+            Err(e) => Err(GearboxError::NoResources(e.clone())),
         };
     }
-    let path = uri::path_or_uri(file).map_err(|e| format!("gearbox_file: {e}"))?;
+    let path = uri::path_or_uri(file).map_err(GearboxError::GearboxFileUri)?;
     let path = if path.is_relative() {
         match resources {
             Ok(Some(dir)) => dir.join(path),
             Ok(None) => {
-                return Err(format!(
-                    "gearbox_file \"{file}\" is a relative path and no resource location was given to resolve it against (use an absolute path or a file:// URI)"
-                ))
+                return Err(GearboxError::RelativeWithoutResources {
+                    file: file.to_owned(),
+                })
             }
             Err(e) => {
-                return Err(format!(
-                    "gearbox_file \"{file}\" is a relative path, resolved against resources/, but {e}"
-                ))
+                return Err(GearboxError::RelativeBadResources {
+                    file: file.to_owned(),
+                    source: e.clone(),
+                })
             }
         }
     } else {
         path
     };
-    GearboxDescription::from_file(&path).map_err(|e| format!("gearbox_file: {e}"))
+    GearboxDescription::from_file(&path).map_err(GearboxError::GearboxFile)
 }
 
 fn crack(values: &Values) -> CrackLevel {
@@ -97,15 +176,35 @@ fn crack(values: &Values) -> CrackLevel {
     }
 }
 
-/// The inputs as a message names them: a divergence caused by an input names it (issue 14,
-/// finding 8).
-fn inputs_text(inputs: &Inputs) -> String {
-    format!(
-        "input_speed = {} rad/s, input_torque = {} N.m, load_torque = {} N.m",
-        Num(inputs.input_speed),
-        Num(inputs.input_torque),
-        Num(inputs.load_torque)
-    )
+/// The inputs a step ran with, as a message names them: a divergence caused by an input names
+/// it (issue 14, finding 8).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InputsAt {
+    pub input_speed: f64,
+    pub input_torque: f64,
+    pub load_torque: f64,
+}
+
+impl InputsAt {
+    fn of(inputs: &Inputs) -> InputsAt {
+        InputsAt {
+            input_speed: inputs.input_speed,
+            input_torque: inputs.input_torque,
+            load_torque: inputs.load_torque,
+        }
+    }
+}
+
+impl std::fmt::Display for InputsAt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "input_speed = {} rad/s, input_torque = {} N.m, load_torque = {} N.m",
+            Num(self.input_speed),
+            Num(self.input_torque),
+            Num(self.load_torque)
+        )
+    }
 }
 
 fn inputs(values: &Values) -> Inputs {
@@ -173,19 +272,19 @@ impl FmuModel for GearboxFmu {
     const VARIABLES: &'static [fmi2::variables::Variable] = crate::model_description::VARIABLES;
     const LOG_CATEGORIES: &'static [&'static str] = crate::model_description::LOG_CATEGORIES;
     type State = GearboxState;
+    type Error = GearboxError;
 
-    fn build(values: &Values, resources: &ResourceDir) -> Result<Self, String> {
+    fn build(values: &Values, resources: &ResourceDir) -> Result<Self, GearboxError> {
         let desc = load_description(values.string(VARIABLES, vr::GEARBOX_FILE), resources)?;
         if desc.stages.len() < 2 {
-            return Err(format!(
-                "the gearbox has {} stage(s); this FMU's outputs name two carriers",
-                desc.stages.len()
-            ));
+            return Err(GearboxError::StageCount {
+                stages: desc.stages.len(),
+            });
         }
         let drive = match values.integer(VARIABLES, vr::DRIVE_MODE) {
             1 => Drive::Speed,
             2 => Drive::Torque,
-            other => return Err(format!("drive_mode must be 1 or 2, got {other}")),
+            other => return Err(GearboxError::DriveMode(other)),
         };
         let fidelity = if values.boolean(VARIABLES, vr::FLEXIBLE_BODIES) {
             Fidelity::Flexible
@@ -195,15 +294,14 @@ impl FmuModel for GearboxFmu {
         let load = match values.integer(VARIABLES, vr::LOAD_CONVENTION) {
             1 => LoadConvention::Brake,
             2 => LoadConvention::Signed,
-            other => return Err(format!("load_convention must be 1 or 2, got {other}")),
+            other => return Err(GearboxError::LoadConvention(other)),
         };
         let options = ModelOptions {
             fidelity,
             drive,
             load,
         };
-        let model = Model::new(&desc, options, crack(values))
-            .map_err(|e| format!("cannot build the gearbox model: {e}"))?;
+        let model = Model::new(&desc, options, crack(values)).map_err(GearboxError::Build)?;
         let state = model.initial_state(&starting_inputs(values, drive));
         let outputs = model.new_outputs();
         Ok(GearboxFmu {
@@ -215,17 +313,15 @@ impl FmuModel for GearboxFmu {
         })
     }
 
-    fn update_parameters(&mut self, values: &Values) -> Result<(), String> {
+    fn update_parameters(&mut self, values: &Values) -> Result<(), GearboxError> {
         let crack = crack(values);
         if crack != self.model.crack() {
-            self.model
-                .set_crack(crack)
-                .map_err(|e| format!("crack: {e}"))?;
+            self.model.set_crack(crack).map_err(GearboxError::Crack)?;
         }
         Ok(())
     }
 
-    fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), GearboxError> {
         let inputs = starting_inputs(values, self.model.options().drive);
         self.state = self.model.initial_state(&inputs);
         self.usage = Usage {
@@ -240,34 +336,38 @@ impl FmuModel for GearboxFmu {
         let h = model.internal_step();
         model
             .advance(&mut state, &inputs, h, &mut self.outputs)
-            .map_err(|e| format!("initial outputs with {}: {e}", inputs_text(&inputs)))?;
+            .map_err(|source| GearboxError::InitialOutputs {
+                inputs: InputsAt::of(&inputs),
+                source,
+            })?;
         write_outputs(&self.outputs, values);
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, time: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut Values, time: f64, h: f64) -> Result<(), GearboxError> {
         let inputs = inputs(values);
         self.check_slopes(&inputs)?;
         self.watch_usage(&inputs, time, h);
         self.state.time = time;
         self.model
             .advance(&mut self.state, &inputs, h, &mut self.outputs)
-            .map_err(|e| format!("{e} (with {})", inputs_text(&inputs)))?;
+            .map_err(|source| GearboxError::Step {
+                inputs: InputsAt::of(&inputs),
+                source,
+            })?;
         write_outputs(&self.outputs, values);
         Ok(())
     }
 
-    fn check_step(&self, h: f64) -> Result<(), String> {
-        let substeps = (h / self.model.internal_step()).ceil();
+    fn check_step(&self, h: f64) -> Result<(), GearboxError> {
+        let internal_step = self.model.internal_step();
+        let substeps = (h / internal_step).ceil();
         if substeps > MAX_SUBSTEPS_PER_STEP {
-            return Err(format!(
-                "communicationStepSize {} s needs {} internal steps of {} s; one fmi2DoStep takes at most {} (a step of at most {} s with this gearbox): split the step",
-                Num(h),
-                Num(substeps),
-                Num(self.model.internal_step()),
-                Num(MAX_SUBSTEPS_PER_STEP),
-                Num(MAX_SUBSTEPS_PER_STEP * self.model.internal_step())
-            ));
+            return Err(GearboxError::StepTooLong {
+                h,
+                substeps,
+                internal_step,
+            });
         }
         Ok(())
     }
@@ -288,26 +388,26 @@ impl FmuModel for GearboxFmu {
         self.outputs.clone_from(&state.outputs);
     }
 
-    fn check_state(&self, state: &GearboxState) -> Result<(), String> {
+    fn check_state(&self, state: &GearboxState) -> Result<(), GearboxError> {
         let (s, mine) = (&state.state, &self.state);
-        for (name, theirs, ours) in [
+        for (part, theirs, ours) in [
             ("q", &s.q, &mine.q),
             ("v", &s.v, &mine.v),
             ("a", &s.a, &mine.a),
         ] {
             if theirs.len() != ours.len() {
-                return Err(format!(
-                    "its model state {name} has {} coordinates, this gearbox has {}",
-                    theirs.len(),
-                    ours.len()
-                ));
+                return Err(GearboxError::StateSize {
+                    part,
+                    found: theirs.len(),
+                    expected: ours.len(),
+                });
             }
             if theirs.iter().any(|x| !x.is_finite()) {
-                return Err(format!("its model state {name} holds a non-finite number"));
+                return Err(GearboxError::StateNotFinite { part });
             }
         }
         if !(s.time.is_finite() && s.drive_angle.is_finite()) {
-            return Err("its model time or drive angle is not finite".into());
+            return Err(GearboxError::StateClockNotFinite);
         }
         let o = &state.outputs;
         if o.carrier_angular_acceleration.len() != self.outputs.carrier_angular_acceleration.len()
@@ -316,7 +416,7 @@ impl FmuModel for GearboxFmu {
             || o.mesh_force.len() != self.outputs.mesh_force.len()
             || o.mesh_stiffness.len() != self.outputs.mesh_stiffness.len()
         {
-            return Err("its outputs do not fit this gearbox".into());
+            return Err(GearboxError::StateOutputs);
         }
         Ok(())
     }
@@ -333,21 +433,22 @@ impl GearboxFmu {
         (shafts.drive_inertia / h, shafts.load_inertia / h)
     }
 
-    fn check_slopes(&self, inputs: &Inputs) -> Result<(), String> {
+    fn check_slopes(&self, inputs: &Inputs) -> Result<(), GearboxError> {
         let (drive_max, load_max) = self.slope_limits();
+        let shafts = &self.model.description().shafts;
         if inputs.load_torque_slope > load_max {
-            return Err(format!(
-                "load_torque_slope = {:e} N.m.s/rad is above {load_max:e}, the most the internal step takes with load_inertia {:e} kg.m^2 (load_inertia / internal step); a load this stiff needs a heavier load rotor in the gearbox file",
-                inputs.load_torque_slope,
-                self.model.description().shafts.load_inertia
-            ));
+            return Err(GearboxError::LoadSlope {
+                slope: inputs.load_torque_slope,
+                limit: load_max,
+                load_inertia: shafts.load_inertia,
+            });
         }
         if -inputs.input_torque_slope > drive_max {
-            return Err(format!(
-                "input_torque_slope = {:e} N.m.s/rad is below -{drive_max:e}, the most the internal step takes with drive_inertia {:e} kg.m^2 (drive_inertia / internal step)",
-                inputs.input_torque_slope,
-                self.model.description().shafts.drive_inertia
-            ));
+            return Err(GearboxError::InputSlope {
+                slope: inputs.input_torque_slope,
+                limit: drive_max,
+                drive_inertia: shafts.drive_inertia,
+            });
         }
         Ok(())
     }

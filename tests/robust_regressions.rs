@@ -215,8 +215,8 @@ fn implausible_stiffness_is_refused_naming_the_field_and_the_eigen_solver_is_bou
         let mut d = GearboxDescription::paper();
         edit(&mut d);
         let e = d.validate().expect_err(field);
-        assert_eq!(e.field, field, "{e}");
-        assert!(e.reason.contains("implausib"), "{e}");
+        assert_eq!(e.field(), field, "{e}");
+        assert!(e.to_string().contains("implausib"), "{e}");
     };
     refused(
         &|d| d.stages[0].supports.sun_bearing = 1e24,
@@ -245,30 +245,16 @@ fn implausible_stiffness_is_refused_naming_the_field_and_the_eigen_solver_is_bou
         message.contains("stage[0].supports.sun_bearing") && message.contains("1e24"),
         "{message}"
     );
-    // The bound itself: the paper gearbox's linearisation with 1e24 N/m added to one
-    // translational coordinate, stepped at its own modal limit, does not deflate in the cap:
-    // an error, in milliseconds.
-    use gearbox_model::description::CrackLevel;
-    use gearbox_model::dynamics::{linear, Model, ModelOptions};
-    let options = ModelOptions::default();
-    let model = Model::new(&GearboxDescription::paper(), options, CrackLevel::HEALTHY).unwrap();
-    let mut lin = model.linearised(0.0);
-    let [x, y, _] = model.layout().stages[0].sun();
-    for global in [x, y] {
-        let i = lin.free.iter().position(|&g| g == global).unwrap();
-        lin.stiffness[(i, i)] += 1e24;
-    }
-    let (w2, shapes) = linear::undamped_modes(&lin).unwrap();
-    let h = 0.95 * linear::modal_step_limit(&lin, &w2, &shapes);
-    let started = Instant::now();
-    let e = linear::leapfrog_spectral_radius(&lin, h).expect_err("does not converge");
-    assert!(e.contains("did not converge"), "{e}");
-    assert!(started.elapsed() < Duration::from_secs(5));
+    // The bound itself is the unit test
+    // `dynamics::stability::tests::an_unresolvable_amplification_is_an_error_in_bounded_time`.
     // The largest plausible values still build.
+    use gearbox_model::description::CrackLevel;
+    use gearbox_model::dynamics::{Model, ModelOptions};
     let mut d = GearboxDescription::paper();
     d.stages[0].supports.sun_bearing = 1e12;
     d.stages[0].lumped.sun_planet_mesh_stiffness = Some(1e12);
-    Model::new(&d, options, CrackLevel::HEALTHY).expect("the plausible extreme builds");
+    Model::new(&d, ModelOptions::default(), CrackLevel::HEALTHY)
+        .expect("the plausible extreme builds");
 }
 
 /// Finding 3: the regular-file check looked at the path and then opened the path again; a

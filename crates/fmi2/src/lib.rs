@@ -20,4 +20,4 @@ pub mod types;
 pub mod uri;
 pub mod variables;
 
-pub use model::{FmuModel, Notice, ResourceDir};
+pub use model::{FmuModel, Notice, ResourceDir, ResourceError};

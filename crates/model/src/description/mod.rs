@@ -10,7 +10,7 @@ mod default;
 mod error;
 mod validate;
 
-pub use error::DescriptionError;
+pub use error::{DescriptionError, IoError};
 pub use validate::MAX_NESTING;
 
 use serde::{Deserialize, Serialize};
@@ -264,6 +264,14 @@ impl GearboxDescription {
     /// Serializes to TOML (the built-in gearbox is shipped this way in the FMU's resources).
     pub fn to_toml_string(&self) -> String {
         toml::to_string_pretty(self).expect("a gearbox description always serializes")
+    }
+
+    /// Stage `index`, or an error naming the index and the number of stages.
+    pub fn stage(&self, index: usize) -> Result<&Stage, DescriptionError> {
+        self.stages.get(index).ok_or(DescriptionError::NoSuchStage {
+            index,
+            stages: self.stages.len(),
+        })
     }
 
     /// Checks every rule; the first broken one is returned with its field path.
