@@ -140,9 +140,9 @@ pub fn modal_step_limit(lin: &Linearised, values: &[f64], shapes: &DMatrix<f64>)
 
 #[cfg(test)]
 mod tests {
+    use super::super::{Model, ModelOptions};
     use super::*;
     use crate::description::{CrackLevel, GearboxDescription};
-    use crate::dynamics::{Model, ModelOptions};
     use std::time::{Duration, Instant};
 
     /// Issue 14, finding 2: the paper gearbox's linearisation with 1e24 N/m added on the sun's
