@@ -12,4 +12,5 @@ pub mod description;
 pub mod dynamics;
 pub mod geometry;
 pub mod modes;
+pub mod sensors;
 pub mod stiffness;

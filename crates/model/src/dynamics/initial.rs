@@ -65,6 +65,7 @@ impl Model {
             q,
             v,
             a,
+            sensors: Default::default(),
         }
     }
 }

@@ -26,6 +26,7 @@ pub use layout::{Layout, StageDofs};
 
 use crate::description::{CrackLevel, DescriptionError, GearboxDescription};
 use crate::geometry::{stage_geometry, StageGeometry};
+use crate::sensors::{DecimatorState, Design, FilterBank};
 pub use crate::stiffness::Fidelity;
 use crate::stiffness::{cracked_table, stage_tables};
 use serde::{Deserialize, Serialize};
@@ -76,6 +77,8 @@ pub struct State {
     pub a: Vec<f64>,
     /// Angle of the prescribed drive end (Drive::Speed), rad.
     pub drive_angle: f64,
+    /// History of the sensor outputs' anti-alias filter (`crate::sensors`).
+    pub sensors: DecimatorState,
 }
 
 /// What the model reports after each step (SI).
@@ -92,6 +95,12 @@ pub struct Outputs {
     /// h = 1/10240 s) and the model's modes above 20 kHz by a factor of 7 or more (its
     /// sidelobes stay below 1 / (pi f h); docs/dynamics.md).
     pub carrier_mean_angular_acceleration: Vec<f64>,
+    /// Angular acceleration of each stage's carrier through the anti-alias low-pass designed
+    /// for the step (passband to 0.4 / h, 80 dB from 0.5 / h up; `crate::sensors`), rad/s^2:
+    /// the value `antialias_delay` before the end of the step.
+    pub carrier_antialiased_angular_acceleration: Vec<f64>,
+    /// Group delay of the anti-alias low-pass, s (26 steps of h for the usual steps).
+    pub antialias_delay: f64,
     pub input_shaft_speed: f64,
     pub output_shaft_speed: f64,
     pub input_shaft_torque: f64,
@@ -156,6 +165,8 @@ pub struct Model {
     /// Stability limit of the internal step, s (see `STEP_SAFETY`).
     h_limit: f64,
     h_max: f64,
+    /// The anti-alias filter of the carrier accelerations.
+    sensors: FilterBank,
 }
 
 impl Model {
@@ -189,6 +200,8 @@ impl Model {
         let core = core::Core::new(asm, tables, options.drive).map_err(ModelError::Other)?;
         let scratch = core.new_scratch();
         let n = core.asm.layout.len;
+        let carriers = core.asm.layout.stages.iter().map(|st| st.carrier()[2]);
+        let sensors = FilterBank::new(carriers.collect());
         let mut model = Model {
             desc: desc.clone(),
             options,
@@ -200,6 +213,7 @@ impl Model {
             omega_max: 0.0,
             h_limit: 0.0,
             h_max: 0.0,
+            sensors,
         };
         model.set_step_from_stability()?;
         Ok(model)
@@ -310,6 +324,17 @@ impl Model {
         self.h_max
     }
 
+    /// The anti-alias filter's design for the last step's substep count (None before the first
+    /// step).
+    pub fn antialias_design(&self) -> Option<&Design> {
+        self.sensors.design()
+    }
+
+    /// Checks that a filter history (from a saved state) is one this model's filter takes.
+    pub fn check_sensor_state(&self, st: &DecimatorState) -> Result<(), String> {
+        self.sensors.check(st)
+    }
+
     /// Overrides the largest internal step (convergence studies; a step beyond the stability
     /// limit 2 / omega_max makes the integration diverge, which `advance` reports).
     pub fn set_internal_step(&mut self, h: f64) -> Result<(), ModelError> {
@@ -398,6 +423,7 @@ impl Model {
         Outputs {
             carrier_angular_acceleration: vec![0.0; self.desc.stages.len()],
             carrier_mean_angular_acceleration: vec![0.0; self.desc.stages.len()],
+            carrier_antialiased_angular_acceleration: vec![0.0; self.desc.stages.len()],
             mesh_force: vec![0.0; meshes],
             mesh_stiffness: vec![0.0; meshes],
             ..Default::default()

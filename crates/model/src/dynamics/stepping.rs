@@ -6,6 +6,7 @@
 //! leapfrog form).
 
 use super::{Drive, Inputs, Model, Outputs, State, StepError};
+use crate::sensors::FilterBank;
 
 /// Largest plausible angular speed of any body, rad/s (about 95 000 rpm).
 const ABSURD_SPEED: f64 = 1e4;
@@ -38,6 +39,12 @@ impl Model {
                 "step {h} s needs more than 1e9 internal steps"
             )));
         }
+        // Long steps round the count up so the filter's blocks end on the step (sensors).
+        let subs = FilterBank::substeps_for(subs as usize);
+        self.sensors
+            .begin(&mut state.sensors, subs, &state.a)
+            .map_err(|e| StepError::BadStep(format!("step {h} s: {e}")))?;
+        let subs = subs as f64;
         self.saved.0.copy_from_slice(&state.q);
         self.saved.1.copy_from_slice(&state.v);
         self.saved.2.copy_from_slice(&state.a);
@@ -59,6 +66,7 @@ impl Model {
         }
         for i in 1..=steps {
             self.core.accelerations(inputs, dt, sc);
+            self.sensors.push(&mut state.sensors, &sc.a[..]);
             if i == steps {
                 for (vi, ai) in sc.v[..n].iter_mut().zip(&sc.a[..n]) {
                     *vi += half * ai;
@@ -77,6 +85,7 @@ impl Model {
             state.q.copy_from_slice(&self.saved.0);
             state.v.copy_from_slice(&self.saved.1);
             state.a.copy_from_slice(&self.saved.2);
+            self.sensors.abort(&mut state.sensors);
             return Err(StepError::Diverged { time, what });
         }
         state.time += h;
@@ -137,6 +146,11 @@ impl Model {
             let c = st.carrier()[2];
             *o = (state.v[c] - self.saved.1[c]) / h;
         }
+        self.sensors.outputs(
+            &state.sensors,
+            &mut out.carrier_antialiased_angular_acceleration,
+        );
+        out.antialias_delay = self.sensors.design().map_or(0.0, |d| d.delay(h));
         out.input_shaft_speed = state.v[l.drive];
         out.output_shaft_speed = state.v[l.load];
         out.input_shaft_torque = self.scratch.spring_force[asm.input_shaft];

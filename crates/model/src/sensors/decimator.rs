@@ -1,0 +1,275 @@
+//! The anti-alias decimator at run time: each substep's samples of the filtered channels go
+//! into ring buffers; at each communication point the FIR is evaluated once per channel (the
+//! one output phase a decimator needs), as a dot product over the newest taps-length samples.
+//! Each ring is stored twice over (sample i at i and i + len), so the newest samples are one
+//! contiguous slice, oldest first.
+//!
+//! The history is plain data (`DecimatorState`, in the model `State`), so an FMU state carries
+//! it and a restored run continues bit-identically; the taps are the `Design`, rebuilt from the
+//! substep count alone.
+
+use super::antialias::Design;
+use serde::{Deserialize, Serialize};
+
+/// The filter's history for every channel.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct DecimatorState {
+    /// Substeps per communication step of the design this history belongs to (0: not started).
+    pub substeps: usize,
+    /// Substeps into the current box block.
+    phase: usize,
+    /// Box stage rings (kernel-length samples per channel, twice over); empty without a box.
+    box_ring: Vec<f64>,
+    box_pos: usize,
+    /// FIR rings (taps-length intermediate samples per channel, twice over).
+    fir_ring: Vec<f64>,
+    fir_pos: usize,
+}
+
+/// What `Decimator::save` keeps to undo one communication step's pushes.
+#[derive(Debug, Clone, Default)]
+pub struct Undo {
+    whole: Option<DecimatorState>,
+    phase: usize,
+    box_pos: usize,
+    fir_pos: usize,
+    box_ring: Vec<f64>,
+    /// The intermediate samples the step will overwrite, per channel.
+    fir_old: Vec<f64>,
+}
+
+/// Dot product in four interleaved partial sums (vectorised by the compiler; a fixed order, so
+/// the result is the same on every run).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// The design and the channels it filters.
+#[derive(Debug, Clone)]
+pub struct Decimator {
+    pub design: Design,
+    pub channels: usize,
+}
+
+impl Decimator {
+    pub fn new(design: Design, channels: usize) -> Decimator {
+        Decimator { design, channels }
+    }
+
+    fn box_len(&self) -> usize {
+        if self.design.block == 1 {
+            0
+        } else {
+            self.design.box_kernel.len()
+        }
+    }
+
+    fn fir_len(&self) -> usize {
+        self.design.taps.len()
+    }
+
+    /// A history of this design in which every channel has held `values` forever (a filter
+    /// started in its steady state for a constant signal).
+    pub fn start(&self, st: &mut DecimatorState, values: &[f64]) {
+        let (b, f) = (self.box_len(), self.fir_len());
+        st.substeps = self.design.substeps;
+        st.phase = 0;
+        st.box_pos = 0;
+        st.fir_pos = 0;
+        st.box_ring.clear();
+        st.fir_ring.clear();
+        for &x in values.iter().take(self.channels) {
+            st.box_ring.extend(std::iter::repeat_n(x, 2 * b));
+            st.fir_ring.extend(std::iter::repeat_n(x, 2 * f));
+        }
+    }
+
+    /// Whether `st` is a history of this design (its dimensions and finite values).
+    pub fn check(&self, st: &DecimatorState) -> Result<(), String> {
+        if st.substeps == 0 {
+            return Ok(());
+        }
+        let (b, f) = (self.box_len(), self.fir_len());
+        let fits = st.box_ring.len() == 2 * b * self.channels
+            && st.fir_ring.len() == 2 * f * self.channels
+            && st.fir_pos < f
+            && (st.box_pos < b || b == 0)
+            && st.phase < self.design.block;
+        if !fits {
+            return Err(format!(
+                "its anti-alias filter history does not fit the filter for {} internal steps \
+                 per communication step",
+                st.substeps
+            ));
+        }
+        if st.box_ring.iter().chain(&st.fir_ring).any(|x| !x.is_finite()) {
+            return Err("its anti-alias filter history holds a non-finite number".into());
+        }
+        Ok(())
+    }
+
+    /// Keeps what one communication step of pushes will change, for `restore`.
+    pub fn save(&self, st: &DecimatorState, undo: &mut Undo) {
+        if st.substeps != self.design.substeps {
+            undo.whole = Some(st.clone());
+            return;
+        }
+        undo.whole = None;
+        undo.phase = st.phase;
+        undo.box_pos = st.box_pos;
+        undo.fir_pos = st.fir_pos;
+        undo.box_ring.clone_from(&st.box_ring);
+        let (f, per) = (self.fir_len(), self.design.per_step);
+        undo.fir_old.clear();
+        for c in 0..self.channels {
+            let ring = &st.fir_ring[2 * f * c..2 * f * (c + 1)];
+            undo.fir_old
+                .extend((0..per).map(|j| ring[(st.fir_pos + j) % f]));
+        }
+    }
+
+    /// Undoes the pushes since `save`.
+    pub fn restore(&self, st: &mut DecimatorState, undo: &Undo) {
+        if let Some(whole) = &undo.whole {
+            st.clone_from(whole);
+            return;
+        }
+        st.phase = undo.phase;
+        st.box_pos = undo.box_pos;
+        st.fir_pos = undo.fir_pos;
+        st.box_ring.clone_from(&undo.box_ring);
+        let (f, per) = (self.fir_len(), self.design.per_step);
+        for c in 0..self.channels {
+            let ring = &mut st.fir_ring[2 * f * c..2 * f * (c + 1)];
+            for j in 0..per {
+                let i = (undo.fir_pos + j) % f;
+                ring[i] = undo.fir_old[c * per + j];
+                ring[i + f] = undo.fir_old[c * per + j];
+            }
+        }
+    }
+
+    fn push_fir(&self, st: &mut DecimatorState, value: impl Fn(usize) -> f64) {
+        let f = self.fir_len();
+        let p = st.fir_pos;
+        for c in 0..self.channels {
+            let x = value(c);
+            st.fir_ring[2 * f * c + p] = x;
+            st.fir_ring[2 * f * c + p + f] = x;
+        }
+        st.fir_pos = if p + 1 == f { 0 } else { p + 1 };
+    }
+
+    /// One substep's samples, `samples[c]` for channel c.
+    #[inline]
+    pub fn push(&self, st: &mut DecimatorState, samples: impl Fn(usize) -> f64) {
+        let b = self.box_len();
+        if b == 0 {
+            self.push_fir(st, samples);
+            return;
+        }
+        let p = st.box_pos;
+        for c in 0..self.channels {
+            let x = samples(c);
+            st.box_ring[2 * b * c + p] = x;
+            st.box_ring[2 * b * c + p + b] = x;
+        }
+        st.box_pos = if p + 1 == b { 0 } else { p + 1 };
+        st.phase += 1;
+        if st.phase == self.design.block {
+            st.phase = 0;
+            let (f, q, r) = (self.fir_len(), st.box_pos, st.fir_pos);
+            for c in 0..self.channels {
+                let ring = &st.box_ring[2 * b * c + q..2 * b * c + q + b];
+                let y = dot(&self.design.box_kernel, ring);
+                st.fir_ring[2 * f * c + r] = y;
+                st.fir_ring[2 * f * c + r + f] = y;
+            }
+            st.fir_pos = if r + 1 == f { 0 } else { r + 1 };
+        }
+    }
+
+    /// The filtered value of channel `c` at the last communication point.
+    pub fn output(&self, st: &DecimatorState, c: usize) -> f64 {
+        let f = self.fir_len();
+        let p = st.fir_pos;
+        dot(
+            &self.design.taps,
+            &st.fir_ring[2 * f * c + p..2 * f * c + p + f],
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// Run a sine through the decimator sample by sample and compare with the design's
+    /// amplitude and delay: in the passband the output is the input delayed by the group delay,
+    /// scaled by the amplitude response; above 0.5 / h it is 80 dB down.
+    fn sine_through(n: usize, f: f64) -> (f64, f64) {
+        let design = Design::for_substeps(n).unwrap();
+        let n = design.substeps;
+        let dec = Decimator::new(design.clone(), 1);
+        let mut st = DecimatorState::default();
+        dec.start(&mut st, &[0.0]);
+        let x = |k: usize| (2.0 * PI * f * k as f64 / n as f64).sin();
+        let steps = 4 * design.delay_steps + 40;
+        let mut worst: f64 = 0.0;
+        let delay = design.delay_substeps();
+        for j in 1..=steps {
+            for s in 1..=n {
+                dec.push(&mut st, |_| x((j - 1) * n + s));
+            }
+            if j > 2 * design.delay_steps + 4 {
+                let t = (j * n) as f64 - delay;
+                let expected =
+                    design.amplitude(f) * (2.0 * PI * f * t / n as f64).sin();
+                worst = worst.max((dec.output(&st, 0) - expected).abs());
+            }
+        }
+        (worst, design.amplitude(f))
+    }
+
+    #[test]
+    fn passband_sines_come_out_delayed_and_stopband_sines_vanish() {
+        for n in [15, 1100] {
+            let (err, _) = sine_through(n, 0.1465);
+            assert!(err < 1e-10, "n = {n}: passband error {err}");
+            let (err, gain) = sine_through(n, 0.73);
+            assert!(gain.abs() < 1e-4 && err < 1e-10, "n = {n}: stopband {gain} {err}");
+        }
+    }
+
+    #[test]
+    fn undo_restores_the_history_exactly() {
+        for n in [15, 1100] {
+            let dec = Decimator::new(Design::for_substeps(n).unwrap(), 2);
+            let mut st = DecimatorState::default();
+            dec.start(&mut st, &[1.0, -2.0]);
+            for k in 0..3 * dec.design.substeps + 7 {
+                dec.push(&mut st, |c| (k * (c + 1)) as f64);
+            }
+            let before = st.clone();
+            let mut undo = Undo::default();
+            dec.save(&st, &mut undo);
+            for k in 0..dec.design.substeps {
+                dec.push(&mut st, |c| (k + c) as f64 * 0.5);
+            }
+            assert_ne!(st, before);
+            dec.restore(&mut st, &undo);
+            assert_eq!(st, before);
+            assert!(dec.check(&st).is_ok());
+        }
+    }
+}

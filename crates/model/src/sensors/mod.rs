@@ -1,0 +1,21 @@
+//! Sensor outputs as a test rig records them: the carriers' angular accelerations through an
+//! anti-alias low-pass run on the internal substeps and sampled at the communication points.
+//!
+//! - `kaiser`: the Kaiser-window FIR design (window method) and its amplitude response;
+//! - `antialias`: the filter for one communication step (its specification, the box
+//!   pre-integration of long steps, the group delay);
+//! - `decimator`: the ring buffers of substep samples and the one FIR evaluation per
+//!   communication point, with an undo for a diverged step;
+//! - `bank`: the filtered coordinates of a model and the design for its current step, the
+//!   interface the stepping loop calls.
+//!
+//! Design and measurements: `docs/sensors.md`.
+
+pub mod antialias;
+pub mod bank;
+pub mod decimator;
+pub mod kaiser;
+
+pub use antialias::{Design, DesignError};
+pub use bank::FilterBank;
+pub use decimator::{Decimator, DecimatorState, Undo};
