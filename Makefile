@@ -69,7 +69,7 @@ FUZZ_WORK    := fuzz/target/corpus-work/$(FUZZ_TARGET)
 # has a space, under valgrind. An absolute path: the harness makes the resource URI from it.
 SANITIZE_DIR := $(abspath $(TARGET_DIR)/sanitize)
 
-.PHONY: fuzz sanitize soak
+.PHONY: fuzz sanitize soak latency
 
 fuzz:
 	mkdir -p $(FUZZ_WORK)
@@ -85,3 +85,15 @@ sanitize: fmu
 
 soak: venv fmu
 	RUN_SOAK=1 $(PY) -m pytest -q -s tests/python/test_robust_soak.py
+
+# `make latency`: fmi2DoStep latency at 1/10240 s from a C master (tests/c/latency.c), pinned to
+# LATENCY_CPU; not part of `make test` (a timing, not a check). docs/performance.md.
+LATENCY_DIR   := $(abspath $(TARGET_DIR)/latency)
+LATENCY_STEPS ?= 100000
+LATENCY_CPU   ?= 1
+latency: fmu
+	rm -rf "$(LATENCY_DIR)"
+	mkdir -p "$(LATENCY_DIR)/fmu"
+	cd "$(LATENCY_DIR)/fmu" && unzip -q "$(abspath $(FMU))"
+	gcc -std=c11 -Wall -Wextra -Werror -O2 -o "$(LATENCY_DIR)/latency" tests/c/latency.c -ldl
+	"$(LATENCY_DIR)/latency" "$(LATENCY_DIR)/fmu" $(LATENCY_STEPS) $(LATENCY_CPU)

@@ -4,7 +4,7 @@
   build.rs reads this file, generates the Rust variable table from it, and inserts the
   attributes guid (derived from this file's content) and generationDateAndTime (from
   SOURCE_DATE_EPOCH) into the root element; the packager writes the result into the FMU.
-  Value references: 1-9 parameters, 10-19 inputs, 20-29 outputs.
+  Value references: 1-9 parameters, 10-19 inputs, 20-29 and from 30 on outputs (appended).
 -->
 <fmiModelDescription
   fmiVersion="2.0"
@@ -53,6 +53,10 @@
     </Unit>
     <Unit name="N/m">
       <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1000"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -112,12 +116,12 @@
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="carrier1_angular_acceleration" valueReference="20" causality="output" variability="continuous" initial="calculated"
-      description="Angular acceleration of the stage-1 carrier (the paper's simulated signal)">
+      description="Angular acceleration of the stage-1 carrier (the paper's simulated signal) through the FMU's anti-alias low-pass, designed for the communication step h and run on the internal steps: linear phase, passband to 0.4/h (ripple under 0.1 dB), at least 80 dB down from 0.5/h, so its samples are alias-free at any step. It lags by antialias_delay (26 h; docs/sensors.md); the point value is carrier1_angular_acceleration_instantaneous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="carrier2_angular_acceleration" valueReference="21" causality="output" variability="continuous" initial="calculated"
-      description="Angular acceleration of the stage-2 carrier (the output)">
+      description="Angular acceleration of the stage-2 carrier (the output) through the same anti-alias low-pass as carrier1_angular_acceleration (lag antialias_delay)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 12 -->
@@ -160,6 +164,21 @@
       description="Mean angular acceleration of the stage-2 carrier over the last step (speed change / step)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="carrier1_angular_acceleration_instantaneous" valueReference="30" causality="output" variability="continuous" initial="calculated"
+      description="Angular acceleration of the stage-1 carrier at the end of the step, a point sample of the model's whole band (up to its highest natural frequency, 20-40 kHz): aliased when sampled at the step rate">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="carrier2_angular_acceleration_instantaneous" valueReference="31" causality="output" variability="continuous" initial="calculated"
+      description="Angular acceleration of the stage-2 carrier at the end of the step, a point sample (aliased at the step rate)">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="antialias_delay" valueReference="32" causality="output" variability="continuous" initial="calculated"
+      description="Group delay of the anti-alias low-pass of the filtered outputs, s (constant over frequency: linear phase): a filtered value reported at time t is the band-limited signal at t - antialias_delay. 26 communication steps (27 when a step is one internal step; more for steps above 1024 internal steps); 0 before the first step">
+      <Real unit="s" displayUnit="ms"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <!-- Outputs come from the state at the end of each step: no direct feedthrough. -->
@@ -174,6 +193,9 @@
       <Unknown index="17" dependencies=""/>
       <Unknown index="18" dependencies=""/>
       <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
     </Outputs>
     <!-- At initialization the outputs follow from the initial state, which the inputs and the
          crack set (rigid rotation at input_speed, static mesh stiffness at the crack). -->
@@ -188,6 +210,9 @@
       <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9"/>
       <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9"/>
       <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -13,6 +13,8 @@ pub struct GearboxFmu {
     model: Model,
     state: State,
     outputs: Outputs,
+    /// Substeps per step of the anti-alias design last reported to the logger.
+    logged_design: Option<usize>,
 }
 
 /// What evolves in time (the outputs too, so a restored instance reports them at once).
@@ -64,13 +66,24 @@ fn write_outputs(out: &Outputs, values: &mut Values) {
     set(
         values,
         vr::CARRIER1_ANGULAR_ACCELERATION,
-        out.carrier_angular_acceleration[0],
+        out.carrier_antialiased_angular_acceleration[0],
     );
     set(
         values,
         vr::CARRIER2_ANGULAR_ACCELERATION,
+        out.carrier_antialiased_angular_acceleration[1],
+    );
+    set(
+        values,
+        vr::CARRIER1_ANGULAR_ACCELERATION_INSTANTANEOUS,
+        out.carrier_angular_acceleration[0],
+    );
+    set(
+        values,
+        vr::CARRIER2_ANGULAR_ACCELERATION_INSTANTANEOUS,
         out.carrier_angular_acceleration[1],
     );
+    set(values, vr::ANTIALIAS_DELAY, out.antialias_delay);
     set(values, vr::INPUT_SHAFT_SPEED, out.input_shaft_speed);
     set(values, vr::OUTPUT_SHAFT_SPEED, out.output_shaft_speed);
     set(values, vr::INPUT_SHAFT_TORQUE, out.input_shaft_torque);
@@ -131,6 +144,7 @@ impl FmuModel for GearboxFmu {
             model,
             state,
             outputs,
+            logged_design: None,
         })
     }
 
@@ -156,6 +170,12 @@ impl FmuModel for GearboxFmu {
         model
             .advance(&mut state, &inputs, h, &mut self.outputs)
             .map_err(|e| format!("initial outputs: {e}"))?;
+        // The filter starts from a history holding the initial value (no step size is known
+        // yet): the filtered outputs start at the point values, with no delay.
+        let o = &mut self.outputs;
+        o.carrier_antialiased_angular_acceleration
+            .clone_from(&o.carrier_angular_acceleration);
+        o.antialias_delay = 0.0;
         write_outputs(&self.outputs, values);
         Ok(())
     }
@@ -168,6 +188,24 @@ impl FmuModel for GearboxFmu {
             .map_err(|e| e.to_string())?;
         write_outputs(&self.outputs, values);
         Ok(())
+    }
+
+    fn drain_log(&mut self, log: &mut dyn FnMut(&str)) {
+        let Some(d) = self.model.antialias_design() else {
+            return;
+        };
+        if self.logged_design != Some(d.substeps) {
+            self.logged_design = Some(d.substeps);
+            let h = self.outputs.antialias_delay / d.delay_substeps() * d.substeps as f64;
+            log(&format!(
+                "anti-alias filter designed for a step of {h} s: {} internal steps, {} FIR taps \
+                 (box pre-integration over {} internal steps), group delay {} s",
+                d.substeps,
+                d.taps.len(),
+                d.block,
+                self.outputs.antialias_delay
+            ));
+        }
     }
 
     fn state(&self) -> GearboxState {
@@ -203,10 +241,13 @@ impl FmuModel for GearboxFmu {
         if !(s.time.is_finite() && s.drive_angle.is_finite()) {
             return Err("its model time or drive angle is not finite".into());
         }
+        self.model.check_sensor_state(&s.sensors)?;
         let o = &state.outputs;
         if o.carrier_angular_acceleration.len() != self.outputs.carrier_angular_acceleration.len()
             || o.carrier_mean_angular_acceleration.len()
                 != self.outputs.carrier_mean_angular_acceleration.len()
+            || o.carrier_antialiased_angular_acceleration.len()
+                != self.outputs.carrier_antialiased_angular_acceleration.len()
             || o.mesh_force.len() != self.outputs.mesh_force.len()
             || o.mesh_stiffness.len() != self.outputs.mesh_stiffness.len()
         {

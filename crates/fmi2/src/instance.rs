@@ -410,6 +410,10 @@ impl<M: FmuModel> Instance<M> {
             self.mode = Mode::Error;
             return Err(fail);
         }
+        if let Some(model) = self.model.as_mut() {
+            let logger = &self.logger;
+            model.drain_log(&mut |message| logger.log(fmi2Status::fmi2OK, message));
+        }
         self.time = end;
         self.last_successful_time = end;
         self.last_step_status = fmi2Status::fmi2OK as i32;

@@ -35,6 +35,10 @@ pub trait FmuModel: Sized + 'static {
     /// An error (a diverged integration) puts the instance in the error state.
     fn do_step(&mut self, values: &mut Values, time: f64, h: f64) -> Result<(), String>;
 
+    /// Messages about the last step for the logger (category logEvents), e.g. a filter
+    /// redesigned for a new step size. Default: none.
+    fn drain_log(&mut self, _log: &mut dyn FnMut(&str)) {}
+
     fn state(&self) -> Self::State;
     fn restore(&mut self, state: &Self::State);
 

@@ -8,7 +8,9 @@
 const MAGIC: &[u8; 8] = b"PGFMUST\0";
 /// Bumped whenever the snapshot's layout changes.
 /// 2: the outputs gained the carriers' step-mean accelerations.
-pub const FORMAT_VERSION: u32 = 2;
+/// 3: the model state gained the anti-alias filter's history, the outputs the filtered
+/// accelerations and the filter's delay.
+pub const FORMAT_VERSION: u32 = 3;
 
 /// FNV-1a, 64 bit: a checksum against corruption, not a cryptographic hash.
 fn fnv1a(bytes: &[u8]) -> u64 {

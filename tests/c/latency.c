@@ -1,0 +1,154 @@
+/*
+ * fmi2DoStep latency of PlanetaryGearbox.so at the rig's step (1/10240 s), as a
+ * hardware-in-the-loop master would see it: dlopen the binary of an unzipped FMU, initialize
+ * the default configuration, warm up, then time each fmi2DoStep with CLOCK_MONOTONIC (and the
+ * fmi2GetReal of the carrier outputs that follows it, separately), and print p50, p99, p99.9
+ * and the maximum in microseconds.
+ *
+ * Usage: latency <unzipped FMU directory> [steps] [cpu]
+ *   steps: timed steps after 2000 warm-up steps (default 100000, about 9.8 s of model time);
+ *   cpu:   pin the process to this core (sched_setaffinity) when given.
+ * Built by `make latency`; docs/performance.md has the figures.
+ */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <sched.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+typedef void *fmi2Component;
+typedef void *fmi2ComponentEnvironment;
+typedef unsigned int fmi2ValueReference;
+typedef double fmi2Real;
+typedef int fmi2Boolean;
+typedef const char *fmi2String;
+typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
+typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type;
+typedef struct {
+    void (*logger)(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+    void *(*allocateMemory)(size_t, size_t);
+    void (*freeMemory)(void *);
+    void (*stepFinished)(fmi2ComponentEnvironment, fmi2Status);
+    fmi2ComponentEnvironment componentEnvironment;
+} fmi2CallbackFunctions;
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category, fmi2String message, ...) {
+    (void)env;
+    (void)category;
+    if (status >= fmi2Warning) fprintf(stderr, "[%s|%d] %s\n", name, (int)status, message);
+}
+
+static double now_us(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
+}
+
+static int cmp(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double pct(const double *sorted, size_t n, double p) {
+    size_t i = (size_t)(p / 100.0 * (double)(n - 1) + 0.5);
+    return sorted[i < n ? i : n - 1];
+}
+
+static void *need(void *lib, const char *name) {
+    void *f = dlsym(lib, name);
+    if (!f) {
+        fprintf(stderr, "missing %s\n", name);
+        exit(2);
+    }
+    return f;
+}
+
+int main(int argc, char **argv) {
+    if (argc < 2) {
+        fprintf(stderr, "usage: %s <unzipped FMU dir> [steps] [cpu]\n", argv[0]);
+        return 2;
+    }
+    size_t steps = argc > 2 ? strtoul(argv[2], NULL, 10) : 100000;
+    if (argc > 3) {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        CPU_SET(atoi(argv[3]), &set);
+        if (sched_setaffinity(0, sizeof set, &set) != 0) perror("sched_setaffinity");
+    }
+    char path[4096], uri[4200];
+    snprintf(path, sizeof path, "%s/binaries/linux64/PlanetaryGearbox.so", argv[1]);
+    void *lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!lib) {
+        fprintf(stderr, "%s\n", dlerror());
+        return 2;
+    }
+    snprintf(uri, sizeof uri, "file://%s/resources", argv[1]);
+    fmi2Component (*instantiate)(fmi2String, fmi2Type, fmi2String, fmi2String, const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean) = need(lib, "fmi2Instantiate");
+    fmi2Status (*setup)(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) = need(lib, "fmi2SetupExperiment");
+    fmi2Status (*enter)(fmi2Component) = need(lib, "fmi2EnterInitializationMode");
+    fmi2Status (*exit_init)(fmi2Component) = need(lib, "fmi2ExitInitializationMode");
+    fmi2Status (*do_step)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) = need(lib, "fmi2DoStep");
+    fmi2Status (*get_real)(fmi2Component, const fmi2ValueReference[], size_t, fmi2Real[]) = need(lib, "fmi2GetReal");
+    void (*free_instance)(fmi2Component) = need(lib, "fmi2FreeInstance");
+
+    fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    const char *guid = getenv("FMU_GUID");
+    /* The GUID is checked: read it from the unzipped modelDescription.xml. */
+    static char guid_buf[256];
+    if (!guid) {
+        char md[4200];
+        snprintf(md, sizeof md, "%s/modelDescription.xml", argv[1]);
+        FILE *f = fopen(md, "r");
+        static char text[1 << 16];
+        size_t n = f ? fread(text, 1, sizeof text - 1, f) : 0;
+        if (f) fclose(f);
+        text[n] = 0;
+        char *g = strstr(text, "guid=\"");
+        if (!g) {
+            fprintf(stderr, "no guid in %s\n", md);
+            return 2;
+        }
+        g += 6;
+        size_t len = strcspn(g, "\"");
+        snprintf(guid_buf, sizeof guid_buf, "%.*s", (int)len, g);
+        guid = guid_buf;
+    }
+    fmi2Component c = instantiate("latency", fmi2CoSimulation, guid, uri, &cb, 0, 0);
+    if (!c || setup(c, 0, 0.0, 0.0, 0, 0.0) || enter(c) || exit_init(c)) {
+        fprintf(stderr, "initialization failed\n");
+        return 1;
+    }
+    const double h = 1.0 / 10240.0;
+    const fmi2ValueReference vr[] = {20, 21};
+    double y[2];
+    size_t warm = 2000;
+    double *step_us = malloc(steps * sizeof *step_us), *get_us = malloc(steps * sizeof *get_us);
+    for (size_t k = 0; k < warm + steps; k++) {
+        double t0 = now_us();
+        if (do_step(c, (double)k * h, h, 1) != fmi2OK) {
+            fprintf(stderr, "fmi2DoStep failed at step %zu\n", k);
+            return 1;
+        }
+        double t1 = now_us();
+        get_real(c, vr, 2, y);
+        double t2 = now_us();
+        if (k >= warm) {
+            step_us[k - warm] = t1 - t0;
+            get_us[k - warm] = t2 - t1;
+        }
+    }
+    double total = 0.0;
+    for (size_t i = 0; i < steps; i++) total += step_us[i];
+    qsort(step_us, steps, sizeof *step_us, cmp);
+    qsort(get_us, steps, sizeof *get_us, cmp);
+    printf("fmi2DoStep at h = 1/10240 s, %zu steps after %zu warm-up: mean %.2f us\n", steps, warm, total / steps);
+    printf("  doStep  p50 %.2f  p99 %.2f  p99.9 %.2f  max %.2f us\n", pct(step_us, steps, 50), pct(step_us, steps, 99), pct(step_us, steps, 99.9), step_us[steps - 1]);
+    printf("  getReal p50 %.2f  p99 %.2f  p99.9 %.2f  max %.2f us\n", pct(get_us, steps, 50), pct(get_us, steps, 99), pct(get_us, steps, 99.9), get_us[steps - 1]);
+    printf("  real-time factor of the stepping alone: %.1f\n", h * 1e6 / (total / steps));
+    free_instance(c);
+    free(step_us);
+    free(get_us);
+    return 0;
+}

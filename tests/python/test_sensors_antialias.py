@@ -1,0 +1,147 @@
+"""The carrier outputs are alias-free at the master's step (issue 12, point 1).
+
+Each case runs the FMU at a communication step h (1/10240 s and 1/20480 s) and compares the
+spectrum of the default output `carrier1_angular_acceleration` with alias-free references: the
+same FMU stepped faster, its point output `carrier1_angular_acceleration_instantaneous`
+low-passed ideally (FFT brick wall at 0.5 / h) and decimated to h, analysed below the original
+Nyquist frequency. Spectra: 1 s after a 0.1 s start-up, Hann window, 1 Hz bins.
+
+References and criteria:
+- 16 times faster (the issue's reference): strong lines (f_m1 = 1500 Hz, 2 f_m1 = 3000 Hz)
+  within 1 dB; weak healthy lines (575 Hz and 1575 Hz, the lines the issue measured, 105-110 dB
+  below the mesh line) not lifted by aliases: at most 3 dB above the reference. The point
+  output lifts them by more than 10 dB (here 60-77 dB), so the check tells aliased from
+  alias-free samples. A lower bound is not asked of this reference: stepping 16 times faster
+  changes the internal step (h/16 against h/n), and lines this weak move with it by up to
+  4.6 dB (docs/sensors.md);
+- n times faster, n the FMU's internal steps per step (read from its log): one communication
+  step per internal step of the same length, so both runs integrate alike and only the filter
+  differs: every line, strong and weak, within 1 dB, and in the time domain the filtered output
+  shifted by `antialias_delay` equals the reference below 0.4 / h within 1 % RMS.
+"""
+
+from __future__ import annotations
+
+import fmpy
+import numpy as np
+import pytest
+
+import re
+
+from conftest import Slave
+
+FAST = 16
+START, LENGTH = 0.1, 1.0
+#: Run length: a whole number of steps at both rates, so that no shorter last step restarts
+#: the filter.
+SECONDS = 1.125
+STRONG = (1500.0, 3000.0)
+WEAK = (575.0, 1575.0)
+
+
+def simulate(fmu_path, h, names, seconds):
+    r = fmpy.simulate_fmu(str(fmu_path), start_time=0.0, stop_time=seconds, step_size=h,
+                          output_interval=h, output=list(names))
+    return r
+
+
+def amplitude_db(x, fs, freqs):
+    """Line amplitudes (dB re 1 rad/s^2) at exact bin frequencies, Hann window."""
+    x = x - x.mean()
+    w = np.hanning(len(x))
+    spec = np.abs(np.fft.rfft(x * w)) * 2.0 / w.sum()
+    df = fs / len(x)
+    return np.array([20 * np.log10(spec[int(round(f / df))]) for f in freqs])
+
+
+def record(t, x, fs):
+    m = t >= START - 1e-12
+    return x[m][: int(round(LENGTH * fs))]
+
+
+def substeps(unzipped, md, h):
+    """The internal steps per communication step, from the FMU's log of its filter design."""
+    s = Slave(unzipped, md, "design", logging_on=True)
+    s.init()
+    s.fmu.doStep(0.0, h)
+    s.close()
+    found = [(c, m) for _, c, m in s.messages if "anti-alias filter designed" in m]
+    assert len(found) == 1, s.messages
+    category, message = found[0]
+    assert category == "logEvents"
+    return int(re.search(r"(\d+) internal steps", message).group(1))
+
+
+def reference(fmu_path, h, fast):
+    """The point output stepped `fast` times faster, ideally low-passed, at the times k h."""
+    r = simulate(fmu_path, h / fast, ["carrier1_angular_acceleration_instantaneous"], SECONDS)
+    x = r["carrier1_angular_acceleration_instantaneous"]
+    spec = np.fft.rfft(x - x.mean())
+    spec[np.fft.rfftfreq(len(x), h / fast) >= 0.5 / h] = 0.0
+    lowpassed = np.fft.irfft(spec, len(x)) + x.mean()
+    return r["time"][::fast], lowpassed[::fast]  # row 0 is t = 0
+
+
+@pytest.fixture(scope="module", params=[10240.0, 20480.0], ids=["h=1/10240", "h=1/20480"])
+def case(request, fmu_path, unzipped, md):
+    fs = request.param
+    h = 1.0 / fs
+    r = simulate(fmu_path, h, ["carrier1_angular_acceleration",
+                               "carrier1_angular_acceleration_instantaneous",
+                               "antialias_delay"], SECONDS)
+    n = substeps(unzipped, md, h)
+    return fs, h, r, n, reference(fmu_path, h, FAST), reference(fmu_path, h, n)
+
+
+def lines_db(fs, t, x):
+    return amplitude_db(record(t, x, fs), fs, STRONG + WEAK)
+
+
+def test_lines_match_the_16_times_faster_reference(case):
+    fs, h, r, _, (t16, ref16), _ = case
+    want = lines_db(fs, t16, ref16)
+    got = lines_db(fs, r["time"], r["carrier1_angular_acceleration"])
+    point = lines_db(fs, r["time"], r["carrier1_angular_acceleration_instantaneous"])
+    report = {f: (round(w, 2), round(g, 2), round(p, 2)) for f, w, g, p in
+              zip(STRONG + WEAK, want, got, point)}
+    print(f"h = 1/{fs:.0f} s, 16x reference; (reference, filtered, point) dB re 1 rad/s^2: {report}")
+    strong, weak = slice(0, len(STRONG)), slice(len(STRONG), None)
+    assert np.all(np.abs(got[strong] - want[strong]) < 1.0), report
+    assert np.all(got[weak] - want[weak] < 3.0), report
+    assert np.min(point[weak] - want[weak]) > 10.0, report
+
+
+def test_lines_match_the_same_internal_step_reference(case):
+    fs, h, r, n, _, (tn, refn) = case
+    want = lines_db(fs, tn, refn)
+    got = lines_db(fs, r["time"], r["carrier1_angular_acceleration"])
+    report = {f: (round(w, 2), round(g, 2)) for f, w, g in zip(STRONG + WEAK, want, got)}
+    print(f"h = 1/{fs:.0f} s, {n}x reference; (reference, filtered) dB re 1 rad/s^2: {report}")
+    assert np.all(np.abs(got - want) < 1.0), report
+
+
+def test_the_delay_output_states_26_steps(case):
+    fs, h, r, _, _, _ = case
+    assert r["antialias_delay"][0] == 0.0
+    assert np.all(r["antialias_delay"][1:] == pytest.approx(26 * h, rel=1e-12))
+
+
+def test_the_filtered_output_is_the_reference_delayed(case):
+    """Shifted back by antialias_delay (26 samples), the filtered output equals the same-step
+    reference's band below 0.4 / h (where the filter's gain is 1 within 0.001 dB) within 1 % of
+    its RMS."""
+    fs, h, r, _, _, (_, ref) = case
+    x = r["carrier1_angular_acceleration"]
+    k = int(round(r["antialias_delay"][1] / h))
+
+    def band(y):
+        s = np.fft.rfft(y - y.mean())
+        s[np.fft.rfftfreq(len(y), h) > 0.4 * fs] = 0.0
+        return np.fft.irfft(s, len(y))
+
+    n = min(len(x) - k, len(ref))
+    a, b = band(x[k : k + n]), band(ref[:n])
+    mid = slice(int(START * fs), n - 200)
+    err = np.sqrt(np.mean((a[mid] - b[mid]) ** 2)) / np.sqrt(np.mean(b[mid] ** 2))
+    print(f"h = 1/{fs:.0f} s: RMS difference {err:.2e}")
+    assert err < 0.01, err
