@@ -42,6 +42,10 @@
       <DisplayUnit name="rpm" factor="9.549296585513721"/>
       <DisplayUnit name="Hz" factor="0.15915494309189535"/>
     </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
     <Unit name="rad/s2">
       <BaseUnit s="-2" rad="1"/>
     </Unit>
@@ -179,6 +183,21 @@
       description="Group delay of the anti-alias low-pass of the filtered outputs, s (constant over frequency: linear phase): a filtered value reported at time t is the band-limited signal at t - antialias_delay. 26 communication steps (27 when a step is one internal step; more for steps above 1024 internal steps); 0 before the first step">
       <Real unit="s" displayUnit="ms"/>
     </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="input_shaft_angle" valueReference="33" causality="output" variability="continuous" initial="calculated"
+      description="Tachometer: angle of the drive end of the input shaft (the coordinate of input_shaft_speed), wrapped to [0, 2 pi); it passes 0 once per revolution. A point value at the end of the step, at the same instant as carrier1_angular_acceleration_instantaneous (the filtered accelerations lag it by antialias_delay)">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="carrier1_angle" valueReference="34" causality="output" variability="continuous" initial="calculated"
+      description="Tachometer: angle of the stage-1 carrier, wrapped to [0, 2 pi); planet 1 sits at this angle (docs/sensors.md)">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="carrier2_angle" valueReference="35" causality="output" variability="continuous" initial="calculated"
+      description="Tachometer: angle of the stage-2 carrier (the output), wrapped to [0, 2 pi)">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <!-- Outputs come from the state at the end of each step: no direct feedthrough. -->
@@ -196,6 +215,9 @@
       <Unknown index="20" dependencies=""/>
       <Unknown index="21" dependencies=""/>
       <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
     </Outputs>
     <!-- At initialization the outputs follow from the initial state, which the inputs and the
          crack set (rigid rotation at input_speed, static mesh stiffness at the crack). -->
@@ -213,6 +235,9 @@
       <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9"/>
       <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9"/>
       <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -8,6 +8,10 @@ bit for bit.
         --fmu fmu/PlanetaryGearbox.fmu --out out/snapshot-new
     python scripts/output_snapshot.py compare out/snapshot-old out/snapshot-new
 
+A change that renames outputs or adds some says so: `--renamed OLD=NEW` compares the old
+snapshot's column OLD with the new one's NEW; columns only in the new snapshot are listed and
+not counted as differences (`--strict-columns` counts them).
+
 The configurations (0.2 s each at the paper's 10240 Hz): healthy; crack 50 % deep through the
 width; rigid bodies with a 5 mm wide crack 50 % deep.
 """
@@ -54,18 +58,24 @@ def compare(args):
             else:
                 a = np.load(os.path.join(args.old, f"fmu_{name}.npy"))
                 b = np.load(os.path.join(args.new, f"fmu_{name}.npy"))
-            if a.dtype.names != b.dtype.names or a.shape != b.shape:
-                print(f"{kind} {name}: columns or length differ")
+            renamed = dict(r.split("=", 1) for r in args.renamed)
+            cols = [(col, renamed.get(col, col)) for col in a.dtype.names]
+            missing = [new for _, new in cols if new not in (b.dtype.names or ())]
+            added = [c for c in b.dtype.names or () if c not in {new for _, new in cols}]
+            if missing or a.shape != b.shape or (added and args.strict_columns):
+                print(f"{kind} {name}: columns or length differ (missing {missing}, added {added})")
                 bad += 1
                 continue
-            for col in a.dtype.names:
-                x, y = a[col], b[col]
+            for old_col, new_col in cols:
+                x, y = a[old_col], b[new_col]
                 same = np.array_equal(np.ascontiguousarray(x).view(np.uint8),
                                       np.ascontiguousarray(y).view(np.uint8))
+                label = old_col if old_col == new_col else f"{old_col} -> {new_col}"
                 if not same:
-                    print(f"{kind} {name} {col}: max |diff| {np.max(np.abs(x - y)):.3e}")
+                    print(f"{kind} {name} {label}: max |diff| {np.max(np.abs(x - y)):.3e}")
                     bad += 1
-            print(f"{kind} {name}: {len(a.dtype.names)} columns x {a.shape[0]} rows compared")
+            extra = f"; new columns not compared: {', '.join(added)}" if added else ""
+            print(f"{kind} {name}: {len(cols)} columns x {a.shape[0]} rows compared{extra}")
     print("bit-identical" if bad == 0 else f"{bad} columns differ")
     return 1 if bad else 0
 
@@ -80,6 +90,10 @@ def main():
     c = sub.add_parser("compare")
     c.add_argument("old")
     c.add_argument("new")
+    c.add_argument("--renamed", action="append", default=[], metavar="OLD=NEW",
+                   help="compare the old column OLD with the new column NEW")
+    c.add_argument("--strict-columns", action="store_true",
+                   help="count columns only in the new snapshot as differences")
     a = p.parse_args()
     sys.exit(take(a) if a.cmd == "take" else compare(a))
 

@@ -84,6 +84,9 @@ fn write_outputs(out: &Outputs, values: &mut Values) {
         out.carrier_angular_acceleration[1],
     );
     set(values, vr::ANTIALIAS_DELAY, out.antialias_delay);
+    set(values, vr::INPUT_SHAFT_ANGLE, out.input_shaft_angle);
+    set(values, vr::CARRIER1_ANGLE, out.carrier_angle[0]);
+    set(values, vr::CARRIER2_ANGLE, out.carrier_angle[1]);
     set(values, vr::INPUT_SHAFT_SPEED, out.input_shaft_speed);
     set(values, vr::OUTPUT_SHAFT_SPEED, out.output_shaft_speed);
     set(values, vr::INPUT_SHAFT_TORQUE, out.input_shaft_torque);
@@ -248,6 +251,7 @@ impl FmuModel for GearboxFmu {
                 != self.outputs.carrier_mean_angular_acceleration.len()
             || o.carrier_antialiased_angular_acceleration.len()
                 != self.outputs.carrier_antialiased_angular_acceleration.len()
+            || o.carrier_angle.len() != self.outputs.carrier_angle.len()
             || o.mesh_force.len() != self.outputs.mesh_force.len()
             || o.mesh_stiffness.len() != self.outputs.mesh_stiffness.len()
         {

@@ -98,13 +98,14 @@ def test_a_crack_set_between_steps_takes_effect_from_the_next_step(slave):
 
 
 def test_the_mean_acceleration_is_the_point_signal_box_filtered(cracked, gearbox):
-    # carrier1_mean_angular_acceleration is the speed change over each step / step: a box
+    # The point signal is carrier1_angular_acceleration_instantaneous (the default output is
+    # anti-aliased: test_sensors_antialias.py). carrier1_mean_angular_acceleration is the speed change over each step / step: a box
     # filter of one step, which scales a line at f by sinc(f H) (0.965 at 3 f_m1 = 1500 Hz) and
     # keeps the model's 20-40 kHz modes from folding into the band: its floor between the
     # lines sits well below that of the point samples (measured 4 times lower, full crack).
     fq = frequencies(gearbox)
     t = cracked["time"]
-    f, point = spectrum(t, cracked["carrier1_angular_acceleration"])
+    f, point = spectrum(t, cracked["carrier1_angular_acceleration_instantaneous"])
     _, mean = spectrum(t, cracked["carrier1_mean_angular_acceleration"])
     f3 = 3 * fq["f_m1"]
     ratio = line(f, mean, f3) / line(f, point, f3)

@@ -101,6 +101,10 @@ pub struct Outputs {
     pub carrier_antialiased_angular_acceleration: Vec<f64>,
     /// Group delay of the anti-alias low-pass, s (26 steps of h for the usual steps).
     pub antialias_delay: f64,
+    /// Angle of the drive end of the input shaft, wrapped to [0, 2 pi), rad (tachometer).
+    pub input_shaft_angle: f64,
+    /// Angle of each stage's carrier, wrapped to [0, 2 pi), rad (tachometer).
+    pub carrier_angle: Vec<f64>,
     pub input_shaft_speed: f64,
     pub output_shaft_speed: f64,
     pub input_shaft_torque: f64,
@@ -424,6 +428,7 @@ impl Model {
             carrier_angular_acceleration: vec![0.0; self.desc.stages.len()],
             carrier_mean_angular_acceleration: vec![0.0; self.desc.stages.len()],
             carrier_antialiased_angular_acceleration: vec![0.0; self.desc.stages.len()],
+            carrier_angle: vec![0.0; self.desc.stages.len()],
             mesh_force: vec![0.0; meshes],
             mesh_stiffness: vec![0.0; meshes],
             ..Default::default()

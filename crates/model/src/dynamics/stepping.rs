@@ -6,7 +6,7 @@
 //! leapfrog form).
 
 use super::{Drive, Inputs, Model, Outputs, State, StepError};
-use crate::sensors::FilterBank;
+use crate::sensors::{tachometer, FilterBank};
 
 /// Largest plausible angular speed of any body, rad/s (about 95 000 rpm).
 const ABSURD_SPEED: f64 = 1e4;
@@ -151,6 +151,7 @@ impl Model {
             &mut out.carrier_antialiased_angular_acceleration,
         );
         out.antialias_delay = self.sensors.design().map_or(0.0, |d| d.delay(h));
+        tachometer::read(l, &state.q, out);
         out.input_shaft_speed = state.v[l.drive];
         out.output_shaft_speed = state.v[l.load];
         out.input_shaft_torque = self.scratch.spring_force[asm.input_shaft];

@@ -235,7 +235,10 @@ mod tests {
             for f in [PASSBAND_EDGE, STOPBAND_EDGE] {
                 let k = at(f).round() as usize;
                 let f = k as f64 / size as f64 * d.substeps as f64;
-                assert!((d.amplitude(f).abs() - h[k]).abs() < 1e-9, "n = {n}, f = {f}");
+                assert!(
+                    (d.amplitude(f).abs() - h[k]).abs() < 1e-9,
+                    "n = {n}, f = {f}"
+                );
             }
             assert!((d.amplitude(0.0) - 1.0).abs() < 1e-12);
         }

@@ -111,7 +111,12 @@ impl Decimator {
                 st.substeps
             ));
         }
-        if st.box_ring.iter().chain(&st.fir_ring).any(|x| !x.is_finite()) {
+        if st
+            .box_ring
+            .iter()
+            .chain(&st.fir_ring)
+            .any(|x| !x.is_finite())
+        {
             return Err("its anti-alias filter history holds a non-finite number".into());
         }
         Ok(())
@@ -233,8 +238,7 @@ mod tests {
             }
             if j > 2 * design.delay_steps + 4 {
                 let t = (j * n) as f64 - delay;
-                let expected =
-                    design.amplitude(f) * (2.0 * PI * f * t / n as f64).sin();
+                let expected = design.amplitude(f) * (2.0 * PI * f * t / n as f64).sin();
                 worst = worst.max((dec.output(&st, 0) - expected).abs());
             }
         }
@@ -247,7 +251,10 @@ mod tests {
             let (err, _) = sine_through(n, 0.1465);
             assert!(err < 1e-10, "n = {n}: passband error {err}");
             let (err, gain) = sine_through(n, 0.73);
-            assert!(gain.abs() < 1e-4 && err < 1e-10, "n = {n}: stopband {gain} {err}");
+            assert!(
+                gain.abs() < 1e-4 && err < 1e-10,
+                "n = {n}: stopband {gain} {err}"
+            );
         }
     }
 

@@ -1,5 +1,6 @@
 //! Sensor outputs as a test rig records them: the carriers' angular accelerations through an
-//! anti-alias low-pass run on the internal substeps and sampled at the communication points.
+//! anti-alias low-pass run on the internal substeps and sampled at the communication points,
+//! and tachometer angles.
 //!
 //! - `kaiser`: the Kaiser-window FIR design (window method) and its amplitude response;
 //! - `antialias`: the filter for one communication step (its specification, the box
@@ -7,7 +8,8 @@
 //! - `decimator`: the ring buffers of substep samples and the one FIR evaluation per
 //!   communication point, with an undo for a diverged step;
 //! - `bank`: the filtered coordinates of a model and the design for its current step, the
-//!   interface the stepping loop calls.
+//!   interface the stepping loop calls;
+//! - `tachometer`: the input shaft's and the carriers' angles, wrapped.
 //!
 //! Design and measurements: `docs/sensors.md`.
 
@@ -15,6 +17,7 @@ pub mod antialias;
 pub mod bank;
 pub mod decimator;
 pub mod kaiser;
+pub mod tachometer;
 
 pub use antialias::{Design, DesignError};
 pub use bank::FilterBank;
