@@ -3,7 +3,9 @@
  * hardware-in-the-loop master would see it: dlopen the binary of an unzipped FMU, initialize
  * the default configuration, warm up, then time each fmi2DoStep with CLOCK_MONOTONIC (and the
  * fmi2GetReal of the carrier outputs that follows it, separately), and print p50, p99, p99.9
- * and the maximum in microseconds.
+ * and the maximum in microseconds. The same percentiles of the thread's CPU time per step
+ * (CLOCK_THREAD_CPUTIME_ID) are printed too: on a shared host the wall-clock tail is the
+ * scheduler's (time the thread was preempted), the CPU-time tail is the FMU's own.
  *
  * Usage: latency <unzipped FMU directory> [steps] [cpu]
  *   steps: timed steps after 2000 warm-up steps (default 100000, about 9.8 s of model time);
@@ -40,11 +42,13 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     if (status >= fmi2Warning) fprintf(stderr, "[%s|%d] %s\n", name, (int)status, message);
 }
 
-static double now_us(void) {
+static double clock_us(clockid_t id) {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(id, &t);
     return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
 }
+static double now_us(void) { return clock_us(CLOCK_MONOTONIC); }
+static double cpu_us(void) { return clock_us(CLOCK_THREAD_CPUTIME_ID); }
 
 static int cmp(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
@@ -125,30 +129,37 @@ int main(int argc, char **argv) {
     double y[2];
     size_t warm = 2000;
     double *step_us = malloc(steps * sizeof *step_us), *get_us = malloc(steps * sizeof *get_us);
+    double *cpu = malloc(steps * sizeof *cpu);
     for (size_t k = 0; k < warm + steps; k++) {
+        double c0 = cpu_us();
         double t0 = now_us();
         if (do_step(c, (double)k * h, h, 1) != fmi2OK) {
             fprintf(stderr, "fmi2DoStep failed at step %zu\n", k);
             return 1;
         }
         double t1 = now_us();
+        double c1 = cpu_us();
         get_real(c, vr, 2, y);
         double t2 = now_us();
         if (k >= warm) {
             step_us[k - warm] = t1 - t0;
             get_us[k - warm] = t2 - t1;
+            cpu[k - warm] = c1 - c0;
         }
     }
     double total = 0.0;
     for (size_t i = 0; i < steps; i++) total += step_us[i];
     qsort(step_us, steps, sizeof *step_us, cmp);
     qsort(get_us, steps, sizeof *get_us, cmp);
+    qsort(cpu, steps, sizeof *cpu, cmp);
     printf("fmi2DoStep at h = 1/10240 s, %zu steps after %zu warm-up: mean %.2f us\n", steps, warm, total / steps);
     printf("  doStep  p50 %.2f  p99 %.2f  p99.9 %.2f  max %.2f us\n", pct(step_us, steps, 50), pct(step_us, steps, 99), pct(step_us, steps, 99.9), step_us[steps - 1]);
+    printf("  doStep CPU time p50 %.2f  p99 %.2f  p99.9 %.2f  max %.2f us\n", pct(cpu, steps, 50), pct(cpu, steps, 99), pct(cpu, steps, 99.9), cpu[steps - 1]);
     printf("  getReal p50 %.2f  p99 %.2f  p99.9 %.2f  max %.2f us\n", pct(get_us, steps, 50), pct(get_us, steps, 99), pct(get_us, steps, 99.9), get_us[steps - 1]);
     printf("  real-time factor of the stepping alone: %.1f\n", h * 1e6 / (total / steps));
     free_instance(c);
     free(step_us);
     free(get_us);
+    free(cpu);
     return 0;
 }

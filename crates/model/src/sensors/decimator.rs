@@ -38,19 +38,29 @@ pub struct Undo {
     fir_old: Vec<f64>,
 }
 
-/// Dot product in four interleaved partial sums (vectorised by the compiler; a fixed order, so
-/// the result is the same on every run).
+/// Dot product in eight interleaved partial sums over fixed-size chunks (so the compiler keeps
+/// them in vector registers without bounds checks); a fixed order, so the result is the same on
+/// every run.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    const W: usize = 8;
+    let mut acc = [0.0; W];
+    let (ca, cb) = (a.chunks_exact(W), b.chunks_exact(W));
     let (ra, rb) = (ca.remainder(), cb.remainder());
     for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
+        let x: &[f64; W] = x.try_into().expect("chunks of W");
+        let y: &[f64; W] = y.try_into().expect("chunks of W");
+        for k in 0..W {
             acc[k] += x[k] * y[k];
         }
     }
     let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+    let half = [
+        acc[0] + acc[4],
+        acc[1] + acc[5],
+        acc[2] + acc[6],
+        acc[3] + acc[7],
+    ];
+    (half[0] + half[2]) + (half[1] + half[3]) + tail
 }
 
 /// The design and the channels it filters.
