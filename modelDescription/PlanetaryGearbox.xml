@@ -4,7 +4,7 @@
   build.rs reads this file, generates the Rust variable table from it, and inserts the
   attributes guid (derived from this file's content) and generationDateAndTime (from
   SOURCE_DATE_EPOCH) into the root element; the packager writes the result into the FMU.
-  Value references: 1-9 parameters, 10-19 inputs, 20-29 and from 30 on outputs (new variables
+  Value references: 1-9 parameters (9 is housing1_sensor_angle), 10-19 inputs, 20-29 and from 30 on outputs (new variables
   are appended at the end of ModelVariables, so the indices of the existing ones stay).
 -->
 <fmiModelDescription
@@ -222,6 +222,21 @@
       description="Tachometer: angle of the stage-2 carrier (the output), wrapped to [0, 2 pi)">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="housing1_sensor_angle" valueReference="9" causality="parameter" variability="fixed" initial="exact"
+      description="Angular position of the housing sensor on the stage-1 ring, from the axis the planet angles are measured from (planet 1 sits at carrier1_angle), rad">
+      <Real unit="rad" displayUnit="deg" min="-6.283185307179586" max="6.283185307179586" start="0"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="housing1_vibration" valueReference="36" causality="output" variability="continuous" initial="calculated"
+      description="Housing sensor on the stage-1 ring at housing1_sensor_angle: the ring-planet mesh forces, each weighted by the planet-pass window (1 + cos(angle of the planet from the sensor)) / 2 (McFadden and Smith 1985; docs/sensors.md), N: proportional to the housing acceleration at the sensor. Through the same anti-alias low-pass as carrier1_angular_acceleration (lag antialias_delay)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="housing1_vibration_instantaneous" valueReference="37" causality="output" variability="continuous" initial="calculated"
+      description="housing1_vibration at the end of the step, a point value (aliased at the step rate)">
+      <Real unit="N"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <!-- Outputs come from the state at the end of each step: no direct feedthrough. -->
@@ -242,6 +257,8 @@
       <Unknown index="27" dependencies=""/>
       <Unknown index="28" dependencies=""/>
       <Unknown index="29" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
     </Outputs>
     <!-- At initialization the outputs follow from the initial state, which the inputs and the
          crack set (rigid rotation at input_speed, static mesh stiffness at the crack). -->
@@ -262,6 +279,8 @@
       <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
       <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
       <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23 30"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23 30"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -117,6 +117,12 @@ fn write_outputs(out: &Outputs, values: &mut Values) {
     set(values, vr::INPUT_SHAFT_ANGLE, out.input_shaft_angle);
     set(values, vr::CARRIER1_ANGLE, out.carrier_angle[0]);
     set(values, vr::CARRIER2_ANGLE, out.carrier_angle[1]);
+    set(values, vr::HOUSING1_VIBRATION, out.housing_vibration);
+    set(
+        values,
+        vr::HOUSING1_VIBRATION_INSTANTANEOUS,
+        out.housing_vibration_instantaneous,
+    );
     set(values, vr::INPUT_SHAFT_SPEED, out.input_shaft_speed);
     set(values, vr::OUTPUT_SHAFT_SPEED, out.output_shaft_speed);
     set(values, vr::INPUT_SHAFT_TORQUE, out.input_shaft_torque);
@@ -179,8 +185,9 @@ impl FmuModel for GearboxFmu {
             drive,
             load,
         };
-        let model = Model::new(&desc, options, crack(values))
+        let mut model = Model::new(&desc, options, crack(values))
             .map_err(|e| format!("cannot build the gearbox model: {e}"))?;
+        model.set_housing_sensor_angle(values.real(VARIABLES, vr::HOUSING1_SENSOR_ANGLE));
         let state = model.initial_state(&starting_inputs(values, drive));
         let outputs = model.new_outputs();
         Ok(GearboxFmu {
@@ -225,6 +232,7 @@ impl FmuModel for GearboxFmu {
         o.carrier_antialiased_angular_acceleration
             .clone_from(&o.carrier_angular_acceleration);
         o.antialias_delay = 0.0;
+        o.housing_vibration = o.housing_vibration_instantaneous;
         write_outputs(&self.outputs, values);
         Ok(())
     }

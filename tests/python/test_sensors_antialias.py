@@ -72,10 +72,11 @@ def substeps(unzipped, md, h):
     return int(re.search(r"(\d+) internal steps", message).group(1))
 
 
-def reference(fmu_path, h, fast):
-    """The point output stepped `fast` times faster, ideally low-passed, at the times k h."""
-    r = simulate(fmu_path, h / fast, ["carrier1_angular_acceleration_instantaneous"], SECONDS)
-    x = r["carrier1_angular_acceleration_instantaneous"]
+def reference(fmu_path, h, fast, name="carrier1_angular_acceleration_instantaneous"):
+    """The point output `name` stepped `fast` times faster, ideally low-passed, at the times
+    k h."""
+    r = simulate(fmu_path, h / fast, [name], SECONDS)
+    x = r[name]
     spec = np.fft.rfft(x - x.mean())
     spec[np.fft.rfftfreq(len(x), h / fast) >= 0.5 / h] = 0.0
     lowpassed = np.fft.irfft(spec, len(x)) + x.mean()

@@ -27,7 +27,7 @@ pub use ports::{Exchange, LoadConvention, BRAKE_SMOOTHING_SPEED};
 
 use crate::description::{CrackLevel, DescriptionError, GearboxDescription};
 use crate::geometry::{stage_geometry, StageGeometry};
-use crate::sensors::{DecimatorState, Design, FilterBank};
+use crate::sensors::{DecimatorState, Design, FilterBank, HousingSensor};
 pub use crate::stiffness::Fidelity;
 use crate::stiffness::{cracked_table, stage_tables};
 use serde::{Deserialize, Serialize};
@@ -112,6 +112,11 @@ pub struct Outputs {
     pub carrier_antialiased_angular_acceleration: Vec<f64>,
     /// Group delay of the anti-alias low-pass, s (26 steps of h for the usual steps).
     pub antialias_delay: f64,
+    /// The stage-1 housing sensor's signal through the anti-alias low-pass (`sensors::housing`:
+    /// the ring-planet mesh forces weighted by the planet-pass window), N.
+    pub housing_vibration: f64,
+    /// The same signal at the end of the step (point value), N.
+    pub housing_vibration_instantaneous: f64,
     /// Angle of the drive end of the input shaft, wrapped to [0, 2 pi), rad (tachometer).
     pub input_shaft_angle: f64,
     /// Angle of each stage's carrier, wrapped to [0, 2 pi), rad (tachometer).
@@ -217,7 +222,21 @@ impl Model {
         let scratch = core.new_scratch();
         let n = core.asm.layout.len;
         let carriers = core.asm.layout.stages.iter().map(|st| st.carrier()[2]);
-        let sensors = FilterBank::new(carriers.collect());
+        // The housing sensor on the stage-1 ring, at angle 0 until moved: each planet's ring
+        // mesh (assembled in planet order) and the planet's place on the carrier.
+        let housing = core.asm.layout.stages.first().map(|st| HousingSensor {
+            carrier: st.carrier()[2],
+            planets: core
+                .asm
+                .meshes
+                .iter()
+                .filter(|m| m.stage == 0 && m.ring)
+                .zip(&geometry[0].planet_angles)
+                .map(|(m, psi)| (m.spring, psi.cos(), psi.sin()))
+                .collect(),
+            angle: 0.0,
+        });
+        let sensors = FilterBank::new(carriers.collect(), housing);
         let mut model = Model {
             desc: desc.clone(),
             options,
@@ -344,6 +363,14 @@ impl Model {
     /// step).
     pub fn antialias_design(&self) -> Option<&Design> {
         self.sensors.design()
+    }
+
+    /// Places the housing sensor on the stage-1 ring at `angle` rad (from the x axis the planet
+    /// angles are measured from). Its filtered history is kept: call before the first step.
+    pub fn set_housing_sensor_angle(&mut self, angle: f64) {
+        if let Some(h) = self.sensors.housing_mut() {
+            h.angle = angle;
+        }
     }
 
     /// Checks that a filter history (from a saved state) is one this model's filter takes.

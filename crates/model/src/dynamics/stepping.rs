@@ -42,8 +42,9 @@ impl Model {
         }
         // Long steps round the count up so the filter's blocks end on the step (sensors).
         let subs = FilterBank::substeps_for(subs as usize);
+        let held = (&state.a[..], &state.q[..], &self.scratch.spring_force[..]);
         self.sensors
-            .begin(&mut state.sensors, subs, &state.a)
+            .begin(&mut state.sensors, subs, held)
             .map_err(|e| StepError::BadStep(format!("step {h} s: {e}")))?;
         let subs = subs as f64;
         self.saved.0.copy_from_slice(&state.q);
@@ -69,7 +70,8 @@ impl Model {
         }
         for i in 1..=steps {
             self.core.accelerations(inputs, &exchange, dt, sc);
-            self.sensors.push(&mut state.sensors, &sc.a[..]);
+            self.sensors
+                .push(&mut state.sensors, &sc.a[..], &sc.q[..], &sc.spring_force[..]);
             if i == steps {
                 for (vi, ai) in sc.v[..n].iter_mut().zip(&sc.a[..n]) {
                     *vi += half * ai;
@@ -154,7 +156,12 @@ impl Model {
         self.sensors.outputs(
             &state.sensors,
             &mut out.carrier_antialiased_angular_acceleration,
+            &mut out.housing_vibration,
         );
+        out.housing_vibration_instantaneous = self
+            .sensors
+            .housing_sample(&self.scratch.q[..], &self.scratch.spring_force[..])
+            .unwrap_or(0.0);
         out.antialias_delay = self.sensors.design().map_or(0.0, |d| d.delay(h));
         tachometer::read(l, &state.q, out);
         out.input_shaft_speed = state.v[l.drive];

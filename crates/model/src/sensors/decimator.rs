@@ -16,6 +16,8 @@ use serde::{Deserialize, Serialize};
 pub struct DecimatorState {
     /// Substeps per communication step of the design this history belongs to (0: not started).
     pub substeps: usize,
+    /// Channels the history holds.
+    pub channels: usize,
     /// Substeps into the current box block.
     phase: usize,
     /// Box stage rings (kernel-length samples per channel, twice over); empty without a box.
@@ -92,6 +94,7 @@ impl Decimator {
     pub fn start(&self, st: &mut DecimatorState, values: &[f64]) {
         let (b, f) = (self.box_len(), self.fir_len());
         st.substeps = self.design.substeps;
+        st.channels = self.channels;
         st.phase = 0;
         st.box_pos = 0;
         st.fir_pos = 0;
@@ -109,7 +112,8 @@ impl Decimator {
             return Ok(());
         }
         let (b, f) = (self.box_len(), self.fir_len());
-        let fits = st.box_ring.len() == 2 * b * self.channels
+        let fits = st.channels == self.channels
+            && st.box_ring.len() == 2 * b * self.channels
             && st.fir_ring.len() == 2 * f * self.channels
             && st.fir_pos < f
             && (st.box_pos < b || b == 0)
@@ -134,7 +138,7 @@ impl Decimator {
 
     /// Keeps what one communication step of pushes will change, for `restore`.
     pub fn save(&self, st: &DecimatorState, undo: &mut Undo) {
-        if st.substeps != self.design.substeps {
+        if st.substeps != self.design.substeps || st.channels != self.channels {
             undo.whole = Some(st.clone());
             return;
         }
