@@ -224,8 +224,8 @@
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="housing1_sensor_angle" valueReference="9" causality="parameter" variability="fixed" initial="exact"
-      description="Angular position of the housing sensor on the stage-1 ring, from the axis the planet angles are measured from (planet 1 sits at carrier1_angle), rad">
-      <Real unit="rad" displayUnit="deg" min="-6.283185307179586" max="6.283185307179586" start="0"/>
+      description="Angular position of the housing sensor on the stage-1 ring, from the axis the planet angles are measured from (planet 1 sits at carrier1_angle), rad, within a turn either way (the window is periodic)">
+      <Real unit="rad" displayUnit="deg" min="-6.3" max="6.3" start="0"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="housing1_vibration" valueReference="36" causality="output" variability="continuous" initial="calculated"

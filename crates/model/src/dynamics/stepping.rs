@@ -70,8 +70,12 @@ impl Model {
         }
         for i in 1..=steps {
             self.core.accelerations(inputs, &exchange, dt, sc);
-            self.sensors
-                .push(&mut state.sensors, &sc.a[..], &sc.q[..], &sc.spring_force[..]);
+            self.sensors.push(
+                &mut state.sensors,
+                &sc.a[..],
+                &sc.q[..],
+                &sc.spring_force[..],
+            );
             if i == steps {
                 for (vi, ai) in sc.v[..n].iter_mut().zip(&sc.a[..n]) {
                     *vi += half * ai;

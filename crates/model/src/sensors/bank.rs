@@ -89,7 +89,13 @@ impl FilterBank {
         if let Some(dec) = &self.decimator {
             let n = self.coordinates.len();
             let housing = self.housing.as_ref().map_or(0.0, |h| h.sample(q, f));
-            dec.push(st, |c| if c < n { a[self.coordinates[c]] } else { housing });
+            dec.push(st, |c| {
+                if c < n {
+                    a[self.coordinates[c]]
+                } else {
+                    housing
+                }
+            });
         }
     }
 
