@@ -8,7 +8,9 @@
 //! roots z^2 - z + c h / J = 0 leave the unit circle at c h / J = 1. With the slope as an input,
 //! the torque is linearised about the speed at the start of the step,
 //!
-//!     T(w) = T_exchanged + slope (w - w_0),
+//! ```text
+//! T(w) = T_exchanged + slope (w - w_0),
+//! ```
 //!
 //! and applied at the speed of each substep, so that the load is integrated implicitly in the
 //! model's own substeps: the interface-Jacobian coupling of Sadjina, Kyllingstad, Rindarøy,
