@@ -6,7 +6,10 @@ import numpy as np
 
 from conftest import H
 
-NAMES = ("carrier1_angular_acceleration", "carrier2_angular_acceleration", "sun1_planet1_mesh_force")
+# The carrier outputs and the housing signal are anti-aliased: their filter's history is part of
+# the state, so these runs also check that it is saved and restored bit for bit.
+NAMES = ("carrier1_angular_acceleration", "carrier2_angular_acceleration", "sun1_planet1_mesh_force",
+         "housing1_vibration", "carrier1_angle")
 
 
 def test_get_set_state_continues_bit_identically(slave):
