@@ -313,12 +313,19 @@ impl GearboxFmu {
         };
         if self.logged_design != Some(d.substeps) {
             self.logged_design = Some(d.substeps);
+            let boxed = if d.block == 1 {
+                "at the internal step".to_string()
+            } else {
+                format!(
+                    "after a box pre-integration over {} internal steps",
+                    d.block
+                )
+            };
             self.notices.push(Notice::Event(format!(
                 "anti-alias filter designed for a step of {h} s: {} internal steps, {} FIR taps \
-                 (box pre-integration over {} internal steps), group delay {} s",
+                 {boxed}, group delay {} s",
                 d.substeps,
                 d.taps.len(),
-                d.block,
                 d.delay(h)
             )));
         }
