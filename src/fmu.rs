@@ -2,14 +2,71 @@
 
 use crate::coupling_watch::CouplingWatch;
 use crate::model_description::{vr, VARIABLES};
-use fmi2::uri;
+use fmi2::uri::{self, UriError};
 use fmi2::variables::Values;
-use fmi2::{FmuModel, Notice, ResourceDir};
-use gearbox_model::description::{CrackLevel, GearboxDescription};
+use fmi2::{FmuModel, Notice, ResourceDir, ResourceError};
+use gearbox_model::description::{CrackLevel, DescriptionError, GearboxDescription};
 use gearbox_model::dynamics::{
-    Drive, Fidelity, Inputs, LoadConvention, Model, ModelOptions, Outputs, State,
+    Drive, Fidelity, Inputs, LoadConvention, Model, ModelError, ModelOptions, Outputs, State,
+    StepError,
 };
+use gearbox_model::sensors::HistoryError;
 use serde::{Deserialize, Serialize};
+
+/// Why the gearbox FMU refused a call; each variant names the parameter, file or state part at
+/// fault. The FMI layer logs the text.
+#[derive(Debug, thiserror::Error)]
+pub enum GearboxError {
+    #[error("the built-in gearbox (gearbox_file is empty): {0}")]
+    BuiltIn(#[source] DescriptionError),
+    #[error("gearbox_file is empty, so the gearbox is read from resources/gearbox.toml, but {0}")]
+    NoResources(#[source] ResourceError),
+    #[error("gearbox_file: {0}")]
+    GearboxFileUri(#[source] UriError),
+    #[error("gearbox_file: {0}")]
+    GearboxFile(#[source] DescriptionError),
+    #[error("the gearbox has {stages} stage(s); this FMU's outputs name two carriers")]
+    StageCount { stages: usize },
+    #[error("drive_mode must be 1 or 2, got {0}")]
+    DriveMode(i32),
+    #[error("load_convention must be 1 or 2, got {0}")]
+    LoadConvention(i32),
+    #[error("load_torque_slope = {slope:e} N.m.s/rad is above {limit:e}, the most the internal step takes with load_inertia {load_inertia:e} kg.m^2 (load_inertia / internal step); a load this stiff needs a heavier load rotor in the gearbox file")]
+    LoadSlope {
+        slope: f64,
+        limit: f64,
+        load_inertia: f64,
+    },
+    #[error("input_torque_slope = {slope:e} N.m.s/rad is below -{limit:e}, the most the internal step takes with drive_inertia {drive_inertia:e} kg.m^2 (drive_inertia / internal step)")]
+    InputSlope {
+        slope: f64,
+        limit: f64,
+        drive_inertia: f64,
+    },
+    #[error("cannot build the gearbox model: {0}")]
+    Build(#[source] ModelError),
+    #[error("crack: {0}")]
+    Crack(#[source] ModelError),
+    #[error("initial outputs: {0}")]
+    InitialOutputs(#[source] StepError),
+    #[error("{0}")]
+    Step(#[source] StepError),
+    /// A restored FMU state that does not fit the built gearbox.
+    #[error("its model state {part} has {found} coordinates, this gearbox has {expected}")]
+    StateSize {
+        part: &'static str,
+        found: usize,
+        expected: usize,
+    },
+    #[error("its model state {part} holds a non-finite number")]
+    StateNotFinite { part: &'static str },
+    #[error("its model time or drive angle is not finite")]
+    StateClockNotFinite,
+    #[error("its outputs do not fit this gearbox")]
+    StateOutputs,
+    #[error("{0}")]
+    StateFilter(#[from] HistoryError),
+}
 
 /// The gearbox model with its state, inputs and outputs of the current step.
 pub struct GearboxFmu {
@@ -45,22 +102,20 @@ pub struct GearboxState {
 /// Reads the gearbox: `gearbox_file` (a path or a file:// URI), or when it is empty the built-in
 /// gearbox the FMU ships as `resources/gearbox.toml` (without a resource location: the same
 /// description compiled in).
-fn load_description(file: &str, resources: &ResourceDir) -> Result<GearboxDescription, String> {
+fn load_description(
+    file: &str,
+    resources: &ResourceDir,
+) -> Result<GearboxDescription, GearboxError> {
     if file.is_empty() {
         return match resources {
-            Ok(Some(dir)) => {
-                let path = dir.join("gearbox.toml");
-                GearboxDescription::from_file(&path)
-                    .map_err(|e| format!("the built-in gearbox (gearbox_file is empty): {e}"))
-            }
+            Ok(Some(dir)) => GearboxDescription::from_file(&dir.join("gearbox.toml"))
+                .map_err(GearboxError::BuiltIn),
             Ok(None) => Ok(GearboxDescription::paper()),
-            Err(e) => Err(format!(
-                "gearbox_file is empty, so the gearbox is read from resources/gearbox.toml, but {e}"
-            )),
+            Err(e) => Err(GearboxError::NoResources(e.clone())),
         };
     }
-    let path = uri::path_or_uri(file).map_err(|e| format!("gearbox_file: {e}"))?;
-    GearboxDescription::from_file(&path).map_err(|e| format!("gearbox_file: {e}"))
+    let path = uri::path_or_uri(file).map_err(GearboxError::GearboxFileUri)?;
+    GearboxDescription::from_file(&path).map_err(GearboxError::GearboxFile)
 }
 
 fn crack(values: &Values) -> CrackLevel {
@@ -156,19 +211,19 @@ impl FmuModel for GearboxFmu {
     const VARIABLES: &'static [fmi2::variables::Variable] = crate::model_description::VARIABLES;
     const LOG_CATEGORIES: &'static [&'static str] = crate::model_description::LOG_CATEGORIES;
     type State = GearboxState;
+    type Error = GearboxError;
 
-    fn build(values: &Values, resources: &ResourceDir) -> Result<Self, String> {
+    fn build(values: &Values, resources: &ResourceDir) -> Result<Self, GearboxError> {
         let desc = load_description(values.string(VARIABLES, vr::GEARBOX_FILE), resources)?;
         if desc.stages.len() < 2 {
-            return Err(format!(
-                "the gearbox has {} stage(s); this FMU's outputs name two carriers",
-                desc.stages.len()
-            ));
+            return Err(GearboxError::StageCount {
+                stages: desc.stages.len(),
+            });
         }
         let drive = match values.integer(VARIABLES, vr::DRIVE_MODE) {
             1 => Drive::Speed,
             2 => Drive::Torque,
-            other => return Err(format!("drive_mode must be 1 or 2, got {other}")),
+            other => return Err(GearboxError::DriveMode(other)),
         };
         let fidelity = if values.boolean(VARIABLES, vr::FLEXIBLE_BODIES) {
             Fidelity::Flexible
@@ -178,15 +233,14 @@ impl FmuModel for GearboxFmu {
         let load = match values.integer(VARIABLES, vr::LOAD_CONVENTION) {
             1 => LoadConvention::Brake,
             2 => LoadConvention::Signed,
-            other => return Err(format!("load_convention must be 1 or 2, got {other}")),
+            other => return Err(GearboxError::LoadConvention(other)),
         };
         let options = ModelOptions {
             fidelity,
             drive,
             load,
         };
-        let mut model = Model::new(&desc, options, crack(values))
-            .map_err(|e| format!("cannot build the gearbox model: {e}"))?;
+        let mut model = Model::new(&desc, options, crack(values)).map_err(GearboxError::Build)?;
         model.set_housing_sensor_angle(values.real(VARIABLES, vr::HOUSING1_SENSOR_ANGLE));
         let state = model.initial_state(&starting_inputs(values, drive));
         let outputs = model.new_outputs();
@@ -200,17 +254,15 @@ impl FmuModel for GearboxFmu {
         })
     }
 
-    fn update_parameters(&mut self, values: &Values) -> Result<(), String> {
+    fn update_parameters(&mut self, values: &Values) -> Result<(), GearboxError> {
         let crack = crack(values);
         if crack != self.model.crack() {
-            self.model
-                .set_crack(crack)
-                .map_err(|e| format!("crack: {e}"))?;
+            self.model.set_crack(crack).map_err(GearboxError::Crack)?;
         }
         Ok(())
     }
 
-    fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), GearboxError> {
         let inputs = starting_inputs(values, self.model.options().drive);
         self.state = self.model.initial_state(&inputs);
         self.usage = Usage {
@@ -225,7 +277,7 @@ impl FmuModel for GearboxFmu {
         let h = model.internal_step();
         model
             .advance(&mut state, &inputs, h, &mut self.outputs)
-            .map_err(|e| format!("initial outputs: {e}"))?;
+            .map_err(GearboxError::InitialOutputs)?;
         // The filter starts from a history holding the initial value (no step size is known
         // yet): the filtered outputs start at the point values, with no delay.
         let o = &mut self.outputs;
@@ -237,14 +289,14 @@ impl FmuModel for GearboxFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, time: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut Values, time: f64, h: f64) -> Result<(), GearboxError> {
         let inputs = inputs(values);
         self.check_slopes(&inputs)?;
         self.watch_usage(&inputs, time, h);
         self.state.time = time;
         self.model
             .advance(&mut self.state, &inputs, h, &mut self.outputs)
-            .map_err(|e| e.to_string())?;
+            .map_err(GearboxError::Step)?;
         write_outputs(&self.outputs, values);
         self.note_filter_design(h);
         Ok(())
@@ -266,26 +318,26 @@ impl FmuModel for GearboxFmu {
         self.outputs.clone_from(&state.outputs);
     }
 
-    fn check_state(&self, state: &GearboxState) -> Result<(), String> {
+    fn check_state(&self, state: &GearboxState) -> Result<(), GearboxError> {
         let (s, mine) = (&state.state, &self.state);
-        for (name, theirs, ours) in [
+        for (part, theirs, ours) in [
             ("q", &s.q, &mine.q),
             ("v", &s.v, &mine.v),
             ("a", &s.a, &mine.a),
         ] {
             if theirs.len() != ours.len() {
-                return Err(format!(
-                    "its model state {name} has {} coordinates, this gearbox has {}",
-                    theirs.len(),
-                    ours.len()
-                ));
+                return Err(GearboxError::StateSize {
+                    part,
+                    found: theirs.len(),
+                    expected: ours.len(),
+                });
             }
             if theirs.iter().any(|x| !x.is_finite()) {
-                return Err(format!("its model state {name} holds a non-finite number"));
+                return Err(GearboxError::StateNotFinite { part });
             }
         }
         if !(s.time.is_finite() && s.drive_angle.is_finite()) {
-            return Err("its model time or drive angle is not finite".into());
+            return Err(GearboxError::StateClockNotFinite);
         }
         self.model.check_sensor_state(&s.sensors)?;
         let o = &state.outputs;
@@ -298,7 +350,7 @@ impl FmuModel for GearboxFmu {
             || o.mesh_force.len() != self.outputs.mesh_force.len()
             || o.mesh_stiffness.len() != self.outputs.mesh_stiffness.len()
         {
-            return Err("its outputs do not fit this gearbox".into());
+            return Err(GearboxError::StateOutputs);
         }
         Ok(())
     }
@@ -341,21 +393,22 @@ impl GearboxFmu {
         (shafts.drive_inertia / h, shafts.load_inertia / h)
     }
 
-    fn check_slopes(&self, inputs: &Inputs) -> Result<(), String> {
+    fn check_slopes(&self, inputs: &Inputs) -> Result<(), GearboxError> {
         let (drive_max, load_max) = self.slope_limits();
+        let shafts = &self.model.description().shafts;
         if inputs.load_torque_slope > load_max {
-            return Err(format!(
-                "load_torque_slope = {:e} N.m.s/rad is above {load_max:e}, the most the internal step takes with load_inertia {:e} kg.m^2 (load_inertia / internal step); a load this stiff needs a heavier load rotor in the gearbox file",
-                inputs.load_torque_slope,
-                self.model.description().shafts.load_inertia
-            ));
+            return Err(GearboxError::LoadSlope {
+                slope: inputs.load_torque_slope,
+                limit: load_max,
+                load_inertia: shafts.load_inertia,
+            });
         }
         if -inputs.input_torque_slope > drive_max {
-            return Err(format!(
-                "input_torque_slope = {:e} N.m.s/rad is below -{drive_max:e}, the most the internal step takes with drive_inertia {:e} kg.m^2 (drive_inertia / internal step)",
-                inputs.input_torque_slope,
-                self.model.description().shafts.drive_inertia
-            ));
+            return Err(GearboxError::InputSlope {
+                slope: inputs.input_torque_slope,
+                limit: drive_max,
+                drive_inertia: shafts.drive_inertia,
+            });
         }
         Ok(())
     }

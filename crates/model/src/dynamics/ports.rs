@@ -19,9 +19,8 @@
 //! coupling", Math. Comput. Model. Dyn. Syst. 6 (2000). For a load linear in the speed the
 //! linearisation is exact and the coupling delay vanishes (docs/coupling.md, "Stiff loads").
 
+use super::interface::{Inputs, LoadConvention};
 use super::layout::Layout;
-use super::Inputs;
-use serde::{Deserialize, Serialize};
 
 /// Angular speed, rad/s, below which a brake's torque fades out: the brake torque is
 /// -T tanh(omega / BRAKE_SMOOTHING_SPEED), a smooth sign that keeps standstill and reversal
@@ -29,20 +28,6 @@ use serde::{Deserialize, Serialize};
 /// equivalent damping T / omega_0 far below the stability limit of the internal step
 /// (assumed; see docs/dynamics.md).
 pub const BRAKE_SMOOTHING_SPEED: f64 = 0.1;
-
-/// How `Inputs::load_torque` acts on the load rotor.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum LoadConvention {
-    /// A brake commanded by its torque: it opposes the rotation whatever the direction,
-    /// -T tanh(w / BRAKE_SMOOTHING_SPEED) on the load rotor. A negative T drives along the
-    /// rotation.
-    #[default]
-    Brake,
-    /// A power bond, for a load model that computes its torque from the speed it receives (a
-    /// fan, a generator, a vehicle): -T on the load rotor as given. Positive T opposes positive
-    /// rotation; a negative T drives the shaft (an overrunning load).
-    Signed,
-}
 
 impl LoadConvention {
     /// The torque that the load puts on the load rotor turning at `w`, for a load torque `t`.

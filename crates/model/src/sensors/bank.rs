@@ -6,7 +6,7 @@
 //! diverged.
 
 use super::antialias::{self, Design, DesignError};
-use super::decimator::{Decimator, DecimatorState, Undo};
+use super::decimator::{Decimator, DecimatorState, HistoryError, Undo};
 use super::housing::HousingSensor;
 
 #[derive(Debug, Clone)]
@@ -122,17 +122,15 @@ impl FilterBank {
     }
 
     /// Whether a history fits this bank (any count of substeps: a fresh bank designs for it).
-    pub fn check(&self, st: &DecimatorState) -> Result<(), String> {
+    pub fn check(&self, st: &DecimatorState) -> Result<(), HistoryError> {
         if st.substeps == 0 {
             return Ok(());
         }
-        let design = Design::for_substeps(st.substeps).map_err(|e| e.to_string())?;
+        let design = Design::for_substeps(st.substeps)?;
         if design.substeps != st.substeps {
-            return Err(format!(
-                "its anti-alias filter history is for {} internal steps per communication step, \
-                 which no step takes",
-                st.substeps
-            ));
+            return Err(HistoryError::NoSuchStep {
+                substeps: st.substeps,
+            });
         }
         Decimator::new(design, self.channels()).check(st)
     }

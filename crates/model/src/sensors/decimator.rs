@@ -8,8 +8,27 @@
 //! it and a restored run continues bit-identically; the taps are the `Design`, rebuilt from the
 //! substep count alone.
 
-use super::antialias::Design;
+use super::antialias::{Design, DesignError};
 use serde::{Deserialize, Serialize};
+
+/// Why a filter history (from a saved state) does not fit the model's filter.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum HistoryError {
+    #[error(
+        "its anti-alias filter history does not fit the filter for {substeps} internal steps \
+         per communication step and {channels} channels"
+    )]
+    Shape { substeps: usize, channels: usize },
+    #[error("its anti-alias filter history holds a non-finite number")]
+    NotFinite,
+    #[error(
+        "its anti-alias filter history is for {substeps} internal steps per communication \
+         step, which no step takes"
+    )]
+    NoSuchStep { substeps: usize },
+    #[error("its anti-alias filter history: {0}")]
+    Design(#[from] DesignError),
+}
 
 /// The filter's history for every channel.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -107,7 +126,7 @@ impl Decimator {
     }
 
     /// Whether `st` is a history of this design (its dimensions and finite values).
-    pub fn check(&self, st: &DecimatorState) -> Result<(), String> {
+    pub fn check(&self, st: &DecimatorState) -> Result<(), HistoryError> {
         if st.substeps == 0 {
             return Ok(());
         }
@@ -119,11 +138,10 @@ impl Decimator {
             && (st.box_pos < b || b == 0)
             && st.phase < self.design.block;
         if !fits {
-            return Err(format!(
-                "its anti-alias filter history does not fit the filter for {} internal steps \
-                 per communication step",
-                st.substeps
-            ));
+            return Err(HistoryError::Shape {
+                substeps: st.substeps,
+                channels: self.channels,
+            });
         }
         if st
             .box_ring
@@ -131,7 +149,7 @@ impl Decimator {
             .chain(&st.fir_ring)
             .any(|x| !x.is_finite())
         {
-            return Err("its anti-alias filter history holds a non-finite number".into());
+            return Err(HistoryError::NotFinite);
         }
         Ok(())
     }

@@ -24,5 +24,5 @@ pub mod tachometer;
 
 pub use antialias::{Design, DesignError};
 pub use bank::FilterBank;
-pub use decimator::{Decimator, DecimatorState, Undo};
+pub use decimator::{Decimator, DecimatorState, HistoryError, Undo};
 pub use housing::HousingSensor;
