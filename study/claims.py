@@ -40,6 +40,19 @@ SENSITIVE = ("rms", "standard_deviation", "absolute_mean", "kurtosis", "energy")
 
 HOLDS, FAILS, NOT_EVALUATED = "holds", "does not hold", "not evaluated"
 
+# Every claim `evaluate_claims` returns, in its order (the ensemble's columns).
+CLAIM_KEYS = (
+    "stage1_harmonics",
+    "stage1_sidebands",
+    "stage2",
+    "rigid_amplitudes",
+    "rigid_lines",
+    "rises_3fm1_plus_fg",
+    "rises_fm1_plus_fg_5mm",
+    *(f"ci_{ci}" for ci in SENSITIVE),
+    "ci_shape_factor",
+)
+
 
 @dataclass
 class Claim:
@@ -49,6 +62,10 @@ class Claim:
     measured: str  # the numbers that decided it
     verdict: str  # HOLDS, FAILS or NOT_EVALUATED
     figure: str  # the PNG that shows it
+    # The one number that decides the verdict (the ensemble plots it across draws; NaN when not
+    # evaluated) and what it is, with the threshold it is compared with.
+    value: float = float("nan")
+    value_name: str = ""
 
 
 def _verdict(ok: bool) -> str:
@@ -124,7 +141,11 @@ def claim_stage1_harmonics(data: StudyData) -> Claim:
         + "; ".join(f"A({k} f_m1) = {amps[k]:.3g}" for k in ks)
         + f" rad/s²; {agree} of {total} flexible cases have 3, 6, 9 on top"
     )
-    return Claim(key, paper, crit, measured, _verdict(top3 == [3, 6, 9] and vis), fig)
+    others = [a for k, a in amps.items() if k not in (3, 6, 9)]
+    top = [amps[k] for k in (3, 6, 9) if k in amps]
+    margin = min(top) / max(others) if others and top else float("nan")
+    return Claim(key, paper, crit, measured, _verdict(top3 == [3, 6, 9] and vis), fig,
+                 margin, "min A(3, 6, 9 f_m1) / max A(other k f_m1) (top three when > 1)")
 
 
 def claim_stage1_sidebands(data: StudyData) -> Claim:
@@ -150,7 +171,8 @@ def claim_stage1_sidebands(data: StudyData) -> Claim:
         + ", ".join(f"{k} f_m1: {'yes' if v else 'no'}" for k, v in around.items())
         + f"; A(3f_m1+f_g) cracked/healthy = {ratio:.3g}"
     )
-    return Claim(key, paper, crit, measured, _verdict(bool(around) and all(around.values())), fig)
+    return Claim(key, paper, crit, measured, _verdict(bool(around) and all(around.values())), fig,
+                 float(sum(around.values())), "of 3, 6, 9 f_m1 with a present sideband (holds at 3)")
 
 
 def claim_stage2(data: StudyData) -> Claim:
@@ -183,7 +205,8 @@ def claim_stage2(data: StudyData) -> Claim:
         f"{a1:.3g} rad/s² (ratio {a2 / a1:.3g}); f_g sidebands present: "
         + (", ".join(f"{k} f_m2 {'+' if h > 0 else '-'} f_g" for k, h in sb) or "none")
     )
-    return Claim(key, paper, crit, measured, _verdict(ok), fig)
+    return Claim(key, paper, crit, measured, _verdict(ok), fig,
+                 a2 / a1, "max A(k f_m2) on c2 / max A(k f_m1) on c1 (one of the three conditions: < 0.1)")
 
 
 def claim_rigid_amplitudes(data: StudyData) -> Claim:
@@ -196,7 +219,8 @@ def claim_rigid_amplitudes(data: StudyData) -> Claim:
     ks = [k for k in (3, 6, 9) if k in mesh_harmonics(data, 1)]
     ratios = {k: data.line(RIGID_CRACKED, "c1", k * fm) / data.line(FLEX_RIGID_PAIR, "c1", k * fm) for k in ks}
     measured = "rigid/flexible: " + ", ".join(f"{k} f_m1: {r:.3g}" for k, r in ratios.items())
-    return Claim(key, paper, crit, measured, _verdict(all(r > 1 for r in ratios.values())), fig)
+    return Claim(key, paper, crit, measured, _verdict(all(r > 1 for r in ratios.values())), fig,
+                 min(ratios.values()), "min over 3, 6, 9 f_m1 of A_rigid / A_flexible (needs > 1)")
 
 
 def claim_rigid_lines(data: StudyData) -> Claim:
@@ -224,12 +248,14 @@ def claim_rigid_lines(data: StudyData) -> Claim:
         df = s.freqs[1] - s.freqs[0]
         on_mesh[case] = int(np.sum(np.abs(fl / fm - np.round(fl / fm)) * fm <= df)) if fl.size else 0
     ok = sb_f > sb_r and lines[FLEX_RIGID_PAIR] > lines[RIGID_CRACKED]
+    excess = float(min(sb_f - sb_r, lines[FLEX_RIGID_PAIR] - lines[RIGID_CRACKED]))
     measured = (
         f"present sidebands: rigid {sb_r}, coupled {sb_f}; spectral lines: rigid "
         f"{lines[RIGID_CRACKED]} ({on_mesh[RIGID_CRACKED]} on k f_m1), coupled "
         f"{lines[FLEX_RIGID_PAIR]} ({on_mesh[FLEX_RIGID_PAIR]} on k f_m1)"
     )
-    return Claim(key, paper, crit, measured, _verdict(ok), fig)
+    return Claim(key, paper, crit, measured, _verdict(ok), fig, excess,
+                 "min of the coupled-minus-rigid counts of sidebands and of lines (needs > 0)")
 
 
 def _flex_cracked(data: StudyData, order: list[Case]) -> list[Case]:
@@ -258,7 +284,8 @@ def claim_sideband_rises(data: StudyData, stem: str, paper: str, fig: str, subse
         f"healthy {y[0]:.1f} dB, largest crack ({order[-1].label}) {y[-1]:.1f} dB, "
         f"range {np.min(y):.1f}..{np.max(y):.1f} dB re 1 rad/s²"
     )
-    return Claim(key, paper, crit, measured, _verdict(bool(rho >= RISE_RHO)), fig)
+    return Claim(key, paper, crit, measured, _verdict(bool(rho >= RISE_RHO)), fig,
+                 float(rho), f"Spearman rho (needs >= {RISE_RHO:g})")
 
 
 def claim_indicator_rises(data: StudyData, ci: str) -> Claim:
@@ -285,7 +312,8 @@ def claim_indicator_rises(data: StudyData, ci: str) -> Claim:
         f"rho = {rho:.2f}; mean change 10/20 %: {m_shallow:+.3g}, 50/80 %: {m_deep:+.3g}; "
         f"largest {np.nanmax(y):+.3g} at {order[int(np.nanargmax(y))].label}"
     )
-    return Claim(key, paper, crit, measured, _verdict(ok), fig)
+    return Claim(key, paper, crit, measured, _verdict(ok), fig,
+                 float(rho), f"Spearman rho (needs >= {RISE_RHO:g} and a larger mean change at 50/80 %)")
 
 
 def claim_shape_flat(data: StudyData) -> Claim:
@@ -312,7 +340,8 @@ def claim_shape_flat(data: StudyData) -> Claim:
     if not med > 0:
         # Nothing moves: "flat compared with the sensitive indicators" has no meaning then.
         return Claim(key, paper, crit, measured + "; the sensitive indicators do not change", NOT_EVALUATED, fig)
-    return Claim(key, paper, crit, measured, _verdict(shape <= FLAT_SHARE * med), fig)
+    return Claim(key, paper, crit, measured, _verdict(shape <= FLAT_SHARE * med), fig,
+                 shape / med, f"max |Δ shape| / median of the others' max |Δ| (needs <= {FLAT_SHARE:g})")
 
 
 def evaluate_claims(data: StudyData) -> list[Claim]:

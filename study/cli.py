@@ -19,8 +19,11 @@ from study import cases as cs
 from study.claims import FAILS, HOLDS, evaluate_claims
 from study.evaluate import column_order, evaluate
 from study.gearbox import Gearbox, GearboxError, load_gearbox
+from study import ensemble as ens
+from study.ensemble import DEFAULT_SEED
+from study.gearbox import description_text
 from study.runner import FmuPayload, RunSettings, Runner, run_fmu
-from study.sweep import run_sweep
+from study.sweep import Job, run_jobs
 
 # Defaults and where they come from (docs/study.md repeats them).
 DEFAULT_FMU = Path("fmu/PlanetaryGearbox.fmu")
@@ -59,6 +62,8 @@ class StudyConfig:
     strict: bool = False
     oversample: int = DEFAULT_OVERSAMPLE
     fresh: bool = False  # run every case, ignoring the finished runs stored in out/runs
+    ensemble: int = 0  # draws of the ensemble (study/ensemble.py); 0: the base gearbox only
+    seed: int = DEFAULT_SEED
 
 
 def parse_args(argv: list[str] | None) -> StudyConfig:
@@ -82,13 +87,15 @@ def parse_args(argv: list[str] | None) -> StudyConfig:
     p.add_argument("--oversample", type=int, default=DEFAULT_OVERSAMPLE, help="FMU steps per output sample, decimated through an anti-alias low-pass (default %(default)s; 1: raw point samples, which alias)")
     p.add_argument("--strict", action="store_true", help="exit non-zero if any case fails")
     p.add_argument("--fresh", action="store_true", help="run every case again (default: a rerun loads the cases finished in OUT/runs with the same FMU, settings and runner)")
+    p.add_argument("--ensemble", type=int, default=0, metavar="N", help="also run the cases on N gearboxes drawn over the ranges of docs/study.md (ensemble.csv, a report section); default 0")
+    p.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the ensemble's draws (default %(default)s; recorded in ensemble.csv)")
     p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     a = p.parse_args(argv)
     cfg = StudyConfig(
         fmu=a.fmu, out=a.out, gearbox=a.gearbox, fs=a.fs, discard=a.discard, analysed=a.analysed,
         input_hz=a.input_hz, load_torque=a.load_torque, quick=a.quick, scheduler=a.scheduler,
         workers=a.workers, driver=a.driver, progress=a.progress, strict=a.strict,
-        oversample=a.oversample, fresh=a.fresh,
+        oversample=a.oversample, fresh=a.fresh, ensemble=a.ensemble, seed=a.seed,
     )
     validate(cfg, p.error)
     return cfg
@@ -107,6 +114,8 @@ def validate(cfg: StudyConfig, error) -> None:
         error(f"--oversample must be >= 1, got {cfg.oversample}")
     if cfg.workers is not None and cfg.workers < 1:
         error(f"--workers must be >= 1, got {cfg.workers}")
+    if cfg.ensemble < 0:
+        error(f"--ensemble must be >= 0 draws, got {cfg.ensemble}")
 
 
 def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox | None = None) -> int:
@@ -152,16 +161,52 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
     runs = out / "runs"
     if cfg.fresh:
         shutil.rmtree(runs, ignore_errors=True)
-    sweep = run_sweep(
-        case_list, settings, runner, payload, scheduler=cfg.scheduler, n_workers=cfg.workers,
-        processes=cfg.processes, progress=cfg.progress, store=runs,
-    )
-    if sweep.resumed:
-        print(f"{sweep.resumed} of {len(case_list)} cases loaded from {runs} (finished earlier with "
-              "the same FMU, settings and runner; --fresh runs them again)")
     order = cs.in_order(case_list, cs.depth_major()) + [c for c in case_list if not c.flexible]
     t0 = settings.n_discard / cfg.fs + 1 / cfg.fs  # the first kept sample is step n_discard + 1
-    data = evaluate(cfg.fs, freqs, sweep.results, sweep.failures, order, t0=t0)
+    jobs = [Job(c.case_id, c, settings) for c in case_list]
+    collector = None
+    if cfg.ensemble:
+        try:
+            base_text, _ = description_text(Path(cfg.fmu), cfg.gearbox)
+        except GearboxError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+        draws = ens.plan(base_text, cfg.ensemble, cfg.seed, settings, ratio)
+        folder = out / "ensemble"
+        folder.mkdir(exist_ok=True)
+        for d in draws:
+            (folder / f"{d.id}.toml").write_text(d.text)
+
+        def evaluate_draw(results, failures):
+            return evaluate_claims(evaluate(cfg.fs, freqs, results, [], order, t0=t0))
+
+        collector = ens.Collector(draws, case_list, cfg.seed, evaluate_draw, out / "ensemble.csv")
+        jobs += collector.jobs()
+    nominal: dict = {}
+    nominal_failed: dict = {}
+    wall_all: list[float] = []
+
+    def on_done(job, result, failure):
+        if result is not None:
+            wall_all.append(result["wall_s"])
+        if collector is not None and collector.owns(job):
+            collector.done(job, result, failure)
+        elif result is not None:
+            nominal[job.case] = result
+        else:
+            nominal_failed[job.case] = failure
+
+    batch = run_jobs(
+        jobs, runner, payload, scheduler=cfg.scheduler, n_workers=cfg.workers,
+        processes=cfg.processes, progress=cfg.progress, store=runs, on_done=on_done, keep=False,
+        desc="crack study" + (f" + {cfg.ensemble} draws" if cfg.ensemble else ""),
+    )
+    sweep_results = {c: nominal[c] for c in case_list if c in nominal}
+    sweep_failures = [nominal_failed[c] for c in case_list if c in nominal_failed]
+    if batch.resumed:
+        print(f"{batch.resumed} of {len(jobs)} runs loaded from {runs} (finished earlier with "
+              "the same FMU, settings and runner; --fresh runs them again)")
+    data = evaluate(cfg.fs, freqs, sweep_results, sweep_failures, order, t0=t0)
 
     if not data.rows.empty:
         data.rows[column_order(data.rows)].to_csv(out / "cases.csv", index=False)
@@ -179,34 +224,58 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
     figures = draw_all(data, out) if data.spectra else []
     figures_s = time.perf_counter() - t_fig
 
+    ensemble = None
+    if collector is not None:
+        collector.csv.rewrite()
+        from study.figures import ensemble_claims
+
+        summary = ens.summarize(collector.rows, claims, collector.value_names)
+        t_fig = time.perf_counter()
+        fig = ensemble_claims(collector.rows, summary, claims, out)
+        figures_s += time.perf_counter() - t_fig
+        ensemble = {"rows": collector.rows, "summary": summary, "figure": fig, "seed": cfg.seed,
+                    "ranges": ens.RANGES}
+
     wall = time.perf_counter() - t_start
-    n_ok = len(sweep.results)
-    cores = sweep.n_threads or 1
-    run_times = [r["wall_s"] for r in sweep.results.values()]
+    n_ok = len(sweep_results)
+    cores = batch.n_threads or 1
+    run_times = wall_all
+    runs_ok = len(wall_all)
+    runs_failed = len(batch.failures)
+    run_rate = (runs_ok - batch.resumed) / batch.sweep_wall_s if batch.sweep_wall_s else 0.0
     timing = {
         "wall_s": wall,
-        "sweep_wall_s": sweep.sweep_wall_s,
-        "cluster_start_s": sweep.cluster_start_s,
+        "sweep_wall_s": batch.sweep_wall_s,
+        "cluster_start_s": batch.cluster_start_s,
         "figures_s": figures_s,
         "cases_total": len(case_list),
         "cases_ok": n_ok,
-        "cases_failed": len(sweep.failures),
-        "cases_resumed": sweep.resumed,
-        "n_workers": sweep.n_workers,
+        "cases_failed": len(sweep_failures),
+        "cases_resumed": sum(bool(r.get("resumed")) for r in sweep_results.values()),
+        "runs_total": len(jobs),
+        "runs_ok": runs_ok,
+        "runs_failed": runs_failed,
+        "runs_resumed": batch.resumed,
+        "ensemble_draws": cfg.ensemble,
+        "ensemble_seed": cfg.seed if cfg.ensemble else None,
+        "ensemble_failed_draws": sum(r["status"] != ens.DRAW_OK for r in collector.rows) if collector else 0,
+        "n_workers": batch.n_workers,
         "cores": cores,
-        "cases_per_s": n_ok / sweep.sweep_wall_s if sweep.sweep_wall_s else 0.0,
-        "cases_per_s_per_core": n_ok / sweep.sweep_wall_s / cores if sweep.sweep_wall_s else 0.0,
+        # Runs made in this call (resumed ones took no sweep time) per second of sweep.
+        "cases_per_s": run_rate,
+        "cases_per_s_per_core": run_rate / cores,
         "mean_case_s": float(np.mean(run_times)) if run_times else float("nan"),
         "max_case_s": float(np.max(run_times)) if run_times else float("nan"),
         "simulated_s_per_case": settings.stop_time,
         "realtime_factor": settings.stop_time / float(np.mean(run_times)) if run_times else float("nan"),
         "driver": cfg.driver,
         "quick": cfg.quick,
-        "scheduler": sweep.scheduler,
+        "scheduler": batch.scheduler,
         "host": platform.node(),
         "machine": platform.machine(),
         "python": platform.python_version(),
         "cpu_count": os.cpu_count(),
+        "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
     }
     (out / "timing.json").write_text(json.dumps(timing, indent=2))
     settings_shown = {
@@ -225,25 +294,38 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
         "driver": f"fmpy {cfg.driver}",
         "cases": f"{len(case_list)} ({'quick' if cfg.quick else 'full'} sweep)",
     }
+    if cfg.ensemble:
+        settings_shown["ensemble"] = f"{cfg.ensemble} draws, seed {cfg.seed} (ensemble.csv)"
     from study.report import write_report
 
-    write_report(out, claims, figures, data.rows, freqs, settings_shown, timing, sweep.failures, cfg.quick)
+    write_report(out, claims, figures, data.rows, freqs, settings_shown, timing, sweep_failures, cfg.quick,
+                 ensemble=ensemble)
     (out / "claims.json").write_text(json.dumps([c.__dict__ for c in claims], indent=2))
 
     for c in claims:
         print(f"[{c.verdict:^13}] {c.key}: {c.measured}")
-    print(f"{n_ok}/{len(case_list)} cases in {sweep.sweep_wall_s:.1f} s sweep, {wall:.1f} s total; "
+    print(f"{n_ok}/{len(case_list)} cases in {batch.sweep_wall_s:.1f} s sweep, {wall:.1f} s total; "
           f"{sum(c.verdict == HOLDS for c in claims)} claims hold, "
           f"{sum(c.verdict == FAILS for c in claims)} do not; report: {out / 'report.html'}")
-    for f in sweep.failures:
+    for f in sweep_failures:
         print(f"FAILED {f['label']} ({f['case_id']}) {f['parameters']}: {f['error']}", file=sys.stderr)
+    failed_draws = []
+    if ensemble is not None:
+        for sm in ensemble["summary"]:
+            print(f"ensemble {sm.key}: holds in {sm.holds} of {sm.evaluated} draws"
+                  + (f" ({sm.not_evaluated} not evaluated)" if sm.not_evaluated else ""))
+        failed_draws = [r for r in ensemble["rows"] if r["status"] != ens.DRAW_OK]
+        for r in failed_draws:
+            print(f"FAILED draw {r['draw']} ({r['runs_failed']} of {len(case_list)} runs): {r['error']}", file=sys.stderr)
+        print(f"ensemble: {cfg.ensemble - len(failed_draws)} of {cfg.ensemble} draws ran every case "
+              f"(seed {cfg.seed}); {out / 'ensemble.csv'}")
     if n_ok == 0:
         print("error: every case failed", file=sys.stderr)
         return 1
-    if cs.HEALTHY not in sweep.results:
+    if cs.HEALTHY not in sweep_results:
         print("error: the healthy reference case failed: no relative change can be computed", file=sys.stderr)
         return 1
-    if cfg.strict and sweep.failures:
+    if cfg.strict and (sweep_failures or failed_draws):
         return 1
     return 0
 

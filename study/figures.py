@@ -397,3 +397,53 @@ def draw_all(data: StudyData, out: Path) -> list[str]:
     spawned processes was measured slower here (start-up and pickling cost more than it saves)."""
     names = [fn(data, out) for fn in ALL]
     return [n for n in names if n]
+
+
+VERDICT_COLORS = {"holds": "#2ca02c", "does not hold": "#d62728", "not evaluated": "#9e9e9e"}
+
+
+def ensemble_claims(rows: list[dict], summary, nominal, out: Path) -> str | None:
+    """fig_ensemble_claims.png: each claim's deciding value across the draws (one panel per
+    claim), coloured by verdict; the dashed line is the base gearbox's value; the title gives
+    the fraction of evaluated draws in which the claim holds. Failed draws are drawn hollow."""
+    if not rows:
+        return None
+    nominal_by_key = {c.key: c for c in nominal}
+    n = len(summary)
+    ncol = 4
+    nrow = -(-n // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(12, 2.3 * nrow), squeeze=False)
+    x = np.array([r["index"] for r in rows])
+    for ax, sm in zip(axes.flat, summary):
+        y = np.array([float(r[f"{sm.key}_value"]) for r in rows])
+        verdicts = [r[sm.key] for r in rows]
+        ok = np.array([r["status"] == "ok" for r in rows])
+        for verdict, color in VERDICT_COLORS.items():
+            sel = np.array([v == verdict for v in verdicts])
+            if np.any(sel & ok):
+                ax.plot(x[sel & ok], y[sel & ok], "o", ms=3.5, color=color, label=verdict)
+            if np.any(sel & ~ok):
+                ax.plot(x[sel & ~ok], y[sel & ~ok], "o", ms=4, mfc="none", color=color)
+        c = nominal_by_key.get(sm.key)
+        if c is not None and np.isfinite(c.value):
+            ax.axhline(c.value, color=HEALTHY_COLOR, ls="--", lw=0.8)
+        frac = f"{sm.holds}/{sm.evaluated}" if sm.evaluated else "–"
+        ax.set_title(f"{sm.key}: holds {frac}", fontsize=8.5)
+        ax.set_ylabel(_wrap(sm.value_name, 34), fontsize=6.5)
+        ax.tick_params(labelsize=7)
+    for ax in axes.flat[n:]:
+        ax.axis("off")
+    for ax in axes[-1]:
+        ax.set_xlabel("draw", fontsize=8)
+    handles = [plt.Line2D([], [], ls="", marker="o", color=c, label=v) for v, c in VERDICT_COLORS.items()]
+    handles.append(plt.Line2D([], [], ls="--", color=HEALTHY_COLOR, label="base gearbox"))
+    fig.legend(handles=handles, loc="lower right", ncol=2, fontsize=8)
+    fig.suptitle(f"Each claim's deciding value over {len(rows)} drawn gearboxes", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, out, "fig_ensemble_claims.png")
+
+
+def _wrap(text: str, width: int) -> str:
+    import textwrap
+
+    return "\n".join(textwrap.wrap(text, width)[:3])

@@ -117,17 +117,22 @@ def parse_gearbox(text: str, source: str) -> Gearbox:
     )
 
 
-def load_gearbox(fmu: Path, gearbox_file: Path | None = None) -> Gearbox:
-    """The description used by the run: `gearbox_file` if given, else the one inside the FMU."""
+def description_text(fmu: Path, gearbox_file: Path | None = None) -> tuple[str, str]:
+    """The description TOML text the run uses and where it was read: `gearbox_file` if given,
+    else the FMU's `resources/gearbox.toml`."""
     if gearbox_file is not None:
         try:
-            text = Path(gearbox_file).read_text()
+            return Path(gearbox_file).read_text(), str(gearbox_file)
         except OSError as e:
             raise GearboxError(f"cannot read gearbox file {gearbox_file}: {e}") from e
-        return parse_gearbox(text, str(gearbox_file))
     try:
         with zipfile.ZipFile(fmu) as z:
-            text = z.read(FMU_GEARBOX_RESOURCE).decode()
+            return z.read(FMU_GEARBOX_RESOURCE).decode(), f"{fmu}!{FMU_GEARBOX_RESOURCE}"
     except (OSError, KeyError, zipfile.BadZipFile) as e:
         raise GearboxError(f"cannot read {FMU_GEARBOX_RESOURCE} from {fmu}: {e}") from e
-    return parse_gearbox(text, f"{fmu}!{FMU_GEARBOX_RESOURCE}")
+
+
+def load_gearbox(fmu: Path, gearbox_file: Path | None = None) -> Gearbox:
+    """The description used by the run: `gearbox_file` if given, else the one inside the FMU."""
+    text, source = description_text(fmu, gearbox_file)
+    return parse_gearbox(text, source)

@@ -65,6 +65,7 @@ def write_report(
     timing: dict,
     failures: list[dict],
     quick: bool,
+    ensemble: dict | None = None,
 ) -> Path:
     esc = html.escape
     n_hold = sum(c.verdict == HOLDS for c in claims)
@@ -118,6 +119,9 @@ def write_report(
         )
     parts.append("</table>")
 
+    if ensemble is not None:
+        parts += ensemble_section(ensemble, claims)
+
     parts.append("<h2>Settings and characteristic frequencies</h2><div class='cards'>")
     parts.append("<table><tr><th>setting</th><th>value</th></tr>")
     for k, v in settings.items():
@@ -166,3 +170,55 @@ def write_report(
     path = out / "report.html"
     path.write_text("\n".join(parts))
     return path
+
+
+def ensemble_section(ens: dict, claims: list[Claim]) -> list[str]:
+    """The ensemble: per claim the fraction of draws in which it holds, the base gearbox's
+    verdict and the draws that disagree with it; the figure; failed draws; the ranges."""
+    esc = html.escape
+    rows, summary = ens["rows"], ens["summary"]
+    nominal = {c.key: c for c in claims}
+    n_failed = sum(r["status"] != "ok" for r in rows)
+    parts = [
+        "<h2 id='ensemble'>The ensemble: the claims over drawn gearboxes</h2>",
+        f"<p>{len(rows)} gearboxes drawn (seed {ens['seed']}) over the quantities the paper does not "
+        "publish (ranges below, sources in docs/study.md), each run through the same cases as the "
+        "base gearbox above. Every number per draw: <a href='ensemble.csv'>ensemble.csv</a>; each "
+        "draw's description: <code>ensemble/drawNNN.toml</code>. Tip relief is not drawn: the model "
+        f"has none. {n_failed} draw(s) had a failed run.</p>",
+        "<table><tr><th>claim</th><th>holds in</th><th>fraction</th><th>not evaluated</th>"
+        "<th>base gearbox</th><th>draws that disagree with the base gearbox</th><th>deciding value</th></tr>",
+    ]
+    for sm in summary:
+        frac = f"{sm.fraction:.0%}" if sm.evaluated else "–"
+        disagree = ", ".join(sm.disagree) if sm.disagree else "none"
+        parts.append(
+            f"<tr><td>{esc(sm.key)}</td><td class='num'>{sm.holds} / {sm.evaluated}</td>"
+            f"<td class='num'>{frac}</td><td class='num'>{sm.not_evaluated}</td>"
+            f"<td>{_badge(sm.nominal)}</td><td class='meas'>{esc(disagree)}</td>"
+            f"<td class='crit'>{esc(sm.value_name)}</td></tr>"
+        )
+    parts.append("</table>")
+    if ens.get("figure"):
+        name = ens["figure"]
+        parts.append(
+            f"<figure id='{esc(name)}'><img src='{esc(name)}' alt='{esc(name)}'><figcaption><b>{esc(name)}</b>: "
+            "each claim's deciding value per draw (green holds, red does not, grey not evaluated; "
+            "hollow: a draw with a failed run); dashed: the base gearbox.</figcaption></figure>"
+        )
+    failed = [r for r in rows if r["status"] != "ok"]
+    if failed:
+        parts.append("<h3>Failed draws</h3><table><tr><th>draw</th><th>runs failed</th><th>error</th></tr>")
+        for r in failed:
+            parts.append(f"<tr><td>{esc(r['draw'])}</td><td class='num'>{r['runs_failed']}</td>"
+                         f"<td>{esc(str(r['error']))}</td></tr>")
+        parts.append("</table>")
+    parts.append("<details><summary>The ranges drawn</summary><table><tr><th>quantity</th><th>unit</th>"
+                 "<th>distribution</th><th>base</th><th>sets</th></tr>")
+    for r in ens["ranges"]:
+        dist = (f"one of {', '.join(f'{c:g}' for c in r.choices)}" if r.kind == "choice"
+                else f"{'log-uniform' if r.kind == 'log' else 'uniform'} {r.low:.4g} .. {r.high:.4g}")
+        parts.append(f"<tr><td>{esc(r.name)}</td><td>{esc(r.unit)}</td><td>{esc(dist)}</td>"
+                     f"<td class='num'>{r.nominal:.4g}</td><td>{esc(r.what)}</td></tr>")
+    parts.append("</table></details>")
+    return parts

@@ -57,6 +57,10 @@ class RunSettings:
     driver: str = "slave"
     outputs: tuple[str, ...] = field(default=CARRIER_OUTPUTS + SHAFT_OUTPUTS)
     oversample: int = 8  # FMU steps per output sample (anti-aliasing; see the module doc)
+    # A gearbox description TOML for this run (an ensemble draw, study/ensemble.py). It travels
+    # with the task and each worker writes it once into its FMU folder; None: the payload's
+    # `--gearbox` file, or the FMU's built-in description.
+    gearbox_text: str | None = None
 
     # Output samples simulated after the analysed window and dropped, so that the decimation
     # filter's end effects fall outside it (its start effects fall in the discarded transient).
@@ -127,6 +131,16 @@ class ExtractedFmu:
             path = self.directory / "gearbox.toml"
             path.write_text(payload.gearbox_text)
             self.gearbox_path = str(path)
+
+    def gearbox_file(self, text: str) -> str:
+        """A file holding `text` in this folder, named by its digest: written by the first run
+        that needs it, reused by the others (an ensemble draw's description)."""
+        path = self.directory / f"gearbox-{hashlib.sha256(text.encode()).hexdigest()[:16]}.toml"
+        if not path.is_file():
+            tmp = path.with_suffix(f".{os.getpid()}.part")
+            tmp.write_text(text)
+            os.replace(tmp, path)
+        return str(path)
 
 
 Runner = Callable[[Case, RunSettings, ExtractedFmu | None], dict[str, np.ndarray]]
@@ -236,7 +250,8 @@ def run_fmu(case: Case, settings: RunSettings, fmu: ExtractedFmu | None) -> dict
     of every output."""
     if fmu is None:
         raise CaseFailed("no FMU was given to the runner")
-    start = _start_values(case, settings, fmu.gearbox_path)
+    gearbox = fmu.gearbox_file(settings.gearbox_text) if settings.gearbox_text is not None else fmu.gearbox_path
+    start = _start_values(case, settings, gearbox)
     if settings.driver == "slave":
         out = _run_slave(fmu, start, settings)
     elif settings.driver == "simulate_fmu":

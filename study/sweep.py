@@ -114,9 +114,30 @@ def ship_code_by_value() -> None:
             cloudpickle.register_pickle_by_value(module)
 
 
-def run_sweep(
-    cases: list[Case],
-    settings: RunSettings,
+@dataclass(frozen=True)
+class Job:
+    """One run: a case under settings of its own (an ensemble draw has its own gearbox text and
+    load), filed under `name` (unique in a batch: the dask key and what messages print)."""
+
+    name: str
+    case: Case
+    settings: RunSettings
+
+
+@dataclass
+class BatchResult:
+    results: dict[str, dict] = field(default_factory=dict)  # job name -> timed_run's dict
+    failures: dict[str, dict] = field(default_factory=dict)  # job name -> _failure's dict
+    cluster_start_s: float = 0.0
+    sweep_wall_s: float = 0.0
+    n_workers: int = 0
+    n_threads: int = 0
+    scheduler: str = ""
+    resumed: int = 0
+
+
+def run_jobs(
+    jobs: list[Job],
     runner: Runner,
     payload: FmuPayload | None,
     scheduler: str | None = None,
@@ -124,19 +145,47 @@ def run_sweep(
     processes: bool = True,
     progress: bool = True,
     store: Path | None = None,
-) -> SweepResult:
+    on_done=None,
+    keep: bool = True,
+    desc: str = "crack study",
+) -> BatchResult:
+    """Runs every job on dask (stored ones are loaded instead) with one progress bar over all.
+
+    `on_done(job, result, failure)` is called once per job as it finishes or is loaded (result
+    None for a failure, failure None for a result); with `keep=False` the results are handed
+    only to it, not kept (an ensemble's signals would not fit in memory)."""
     from distributed import Client, LocalCluster, as_completed
 
-    out = SweepResult()
-    runs = RunStore(store, settings, runner, payload) if store is not None else None
+    out = BatchResult()
+    stores: dict[RunSettings, RunStore] = {}
+
+    def store_of(settings: RunSettings) -> RunStore | None:
+        if store is None:
+            return None
+        if settings not in stores:
+            stores[settings] = RunStore(store, settings, runner, payload)
+        return stores[settings]
+
+    def done(job: Job, result: dict | None, failure: dict | None) -> None:
+        if result is not None and keep:
+            out.results[job.name] = result
+        if failure is not None:
+            out.failures[job.name] = failure
+        if on_done is not None:
+            on_done(job, result, failure)
+
+    names = [j.name for j in jobs]
+    if len(set(names)) != len(names):
+        raise ValueError("run_jobs: two jobs share a name")
     todo = []
-    for case in cases:
-        stored = runs.load(case) if runs is not None else None
+    for job in jobs:
+        runs = store_of(job.settings)
+        stored = runs.load(job.case) if runs is not None else None
         if stored is not None:
-            out.results[case] = stored
+            out.resumed += 1
+            done(job, stored, None)
         else:
-            todo.append(case)
-    out.resumed = len(out.results)
+            todo.append(job)
     if not todo:
         return out
     t0 = time.perf_counter()
@@ -168,33 +217,38 @@ def run_sweep(
         plugin_name = plugin.name if plugin is not None else None
         futures = {
             client.submit(
-                ByValue(functools.partial(run_case, runner, case, settings, plugin_name)),
-                key=f"case-{case.case_id}",
+                ByValue(functools.partial(run_case, runner, job.case, job.settings, plugin_name)),
+                key=f"case-{job.name}",
                 pure=False,
-            ): case
-            for case in todo
+            ): job
+            for job in todo
         }
         bar = None
         if progress:
             from tqdm import tqdm
 
-            bar = tqdm(total=len(cases), initial=out.resumed, desc="crack study", unit="case")
+            bar = tqdm(total=len(jobs), initial=out.resumed, desc=desc, unit="run")
         for fut in as_completed(futures):
-            case = futures[fut]
+            job = futures[fut]
             try:
                 result = fut.result()
             except Exception as exc:  # noqa: BLE001 - every failure is reported, none is fatal
-                out.failures.append(_failure(case, exc))
+                failure = _failure(job.case, exc)
+                failure["job"] = job.name
+                runs = store_of(job.settings)
                 if runs is not None:
-                    runs.save_failure(case, out.failures[-1])
+                    runs.save_failure(job.case, failure)
                 if bar is not None:
-                    bar.write(f"FAILED {case.label} ({case.case_id}): {exc}")
+                    bar.write(f"FAILED {job.name} ({job.case.label}): {exc}")
+                done(job, None, failure)
             else:
-                out.results[case] = result
+                runs = store_of(job.settings)
                 if runs is not None:
-                    runs.save(case, result)
+                    runs.save(job.case, result)
+                done(job, result, None)
+            fut.release()  # the result is on disk and handed over: the cluster need not keep it
             if bar is not None:
-                bar.set_postfix_str(case.label)
+                bar.set_postfix_str(job.name)
                 bar.update()
         if bar is not None:
             bar.close()
@@ -205,4 +259,36 @@ def run_sweep(
         client.close()
         if cluster is not None:
             cluster.close()
+    return out
+
+
+def run_sweep(
+    cases: list[Case],
+    settings: RunSettings,
+    runner: Runner,
+    payload: FmuPayload | None,
+    scheduler: str | None = None,
+    n_workers: int | None = None,
+    processes: bool = True,
+    progress: bool = True,
+    store: Path | None = None,
+) -> SweepResult:
+    """The study's cases, all under one `settings` (run_jobs with one job per case)."""
+    jobs = [Job(case.case_id, case, settings) for case in cases]
+    batch = run_jobs(
+        jobs, runner, payload, scheduler=scheduler, n_workers=n_workers, processes=processes,
+        progress=progress, store=store, desc="crack study",
+    )
+    out = SweepResult(
+        cluster_start_s=batch.cluster_start_s, sweep_wall_s=batch.sweep_wall_s,
+        n_workers=batch.n_workers, n_threads=batch.n_threads, scheduler=batch.scheduler,
+        resumed=batch.resumed,
+    )
+    for job in jobs:  # in the order of `cases`, as before
+        if job.name in batch.results:
+            out.results[job.case] = batch.results[job.name]
+        elif job.name in batch.failures:
+            failure = dict(batch.failures[job.name])
+            failure.pop("job", None)
+            out.failures.append(failure)
     return out
