@@ -63,6 +63,7 @@ class StudyConfig:
     oversample: int = DEFAULT_OVERSAMPLE
     fresh: bool = False  # run every case, ignoring the finished runs stored in out/runs
     ensemble: int = 0  # draws of the ensemble (study/ensemble.py); 0: the base gearbox only
+    figures: bool = True  # False: tables and report only (no PNG)
     seed: int = DEFAULT_SEED
 
 
@@ -89,13 +90,14 @@ def parse_args(argv: list[str] | None) -> StudyConfig:
     p.add_argument("--fresh", action="store_true", help="run every case again (default: a rerun loads the cases finished in OUT/runs with the same FMU, settings and runner)")
     p.add_argument("--ensemble", type=int, default=0, metavar="N", help="also run the cases on N gearboxes drawn over the ranges of docs/study.md (ensemble.csv, a report section); default 0")
     p.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the ensemble's draws (default %(default)s; recorded in ensemble.csv)")
+    p.add_argument("--no-figures", dest="figures", action="store_false", help="no PNG figures (the tables, claims and report only; drawing them takes longer than the quick sweep)")
     p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     a = p.parse_args(argv)
     cfg = StudyConfig(
         fmu=a.fmu, out=a.out, gearbox=a.gearbox, fs=a.fs, discard=a.discard, analysed=a.analysed,
         input_hz=a.input_hz, load_torque=a.load_torque, quick=a.quick, scheduler=a.scheduler,
         workers=a.workers, driver=a.driver, progress=a.progress, strict=a.strict,
-        oversample=a.oversample, fresh=a.fresh, ensemble=a.ensemble, seed=a.seed,
+        oversample=a.oversample, fresh=a.fresh, ensemble=a.ensemble, seed=a.seed, figures=a.figures,
     )
     validate(cfg, p.error)
     return cfg
@@ -221,7 +223,7 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
     from study.figures import draw_all
 
     t_fig = time.perf_counter()
-    figures = draw_all(data, out) if data.spectra else []
+    figures = draw_all(data, out) if data.spectra and cfg.figures else []
     figures_s = time.perf_counter() - t_fig
 
     ensemble = None
@@ -231,7 +233,7 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
 
         summary = ens.summarize(collector.rows, claims, collector.value_names)
         t_fig = time.perf_counter()
-        fig = ensemble_claims(collector.rows, summary, claims, out)
+        fig = ensemble_claims(collector.rows, summary, claims, out) if cfg.figures else None
         figures_s += time.perf_counter() - t_fig
         ensemble = {"rows": collector.rows, "summary": summary, "figure": fig, "seed": cfg.seed,
                     "ranges": ens.RANGES}
@@ -331,4 +333,11 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
 
 
 def main(argv: list[str] | None = None) -> int:
-    return run_study(parse_args(argv))
+    """`python -m study [options]`: the study (and the ensemble); `python -m study scenario
+    FILE...`: run-to-failure scenarios (study/scenario.py)."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    if args[:1] == ["scenario"]:
+        from study.scenario import main as scenario_main
+
+        return scenario_main(args[1:])
+    return run_study(parse_args(args))

@@ -16,6 +16,7 @@ import copy
 import csv
 import hashlib
 import math
+import re
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -156,7 +157,7 @@ def row(index: int, seed: int, params: dict[str, float], load_torque: float, tex
         "runs_ok": runs_ok, "runs_failed": len(failures),
         **{k: params[k] for k in PARAM_COLUMNS},
         "load_torque_nm": load_torque, "gearbox_digest": digest(text),
-        "error": "; ".join(f"{f['label']} ({f['case_id']}): {f['error']}" for f in failures)[:2000],
+        "error": draw_errors(draw_id(index), failures),
     }
     by_key = {c.key: c for c in claims}
     for k in CLAIM_KEYS:
@@ -164,6 +165,21 @@ def row(index: int, seed: int, params: dict[str, float], load_torque: float, tex
         r[k] = c.verdict if c is not None else NOT_EVALUATED
         r[f"{k}_value"] = c.value if c is not None else math.nan
     return r
+
+
+# The draw's description as a worker wrote it (study/runner.py, ExtractedFmu.gearbox_file).
+_WORKER_GEARBOX = re.compile(r"\S*gearbox-[0-9a-f]{16}\.toml")
+
+
+def draw_errors(did: str, failures: list[dict]) -> str:
+    """The draw's errors, each distinct message once with the cases it hit; the worker's copy of
+    the description is named as the submitter's `ensemble/<draw>.toml`."""
+    grouped: dict[str, list[str]] = {}
+    for f in failures:
+        msg = _WORKER_GEARBOX.sub(f"ensemble/{did}.toml", str(f["error"]))
+        grouped.setdefault(msg, []).append(f["label"] if f.get("case_id") in (None, "-") else
+                                           f"{f['label']} {'flexible' if f['case_id'].startswith('flex') else 'rigid'}")
+    return "; ".join(f"{msg} [{', '.join(cases)}]" for msg, cases in grouped.items())[:2000]
 
 
 class CsvAppender:
@@ -296,6 +312,8 @@ class Collector:
 
     def _finish(self, d: Draw) -> None:
         results, failures = self._results.pop(d.id), self._failures.pop(d.id)
+        rank = {c.case_id: i for i, c in enumerate(self.cases)}
+        failures.sort(key=lambda f: rank.get(f.get("case_id"), len(rank)))  # case order, not arrival
         claims: list[Claim] = []
         if results:
             try:

@@ -157,7 +157,48 @@ def _start_values(case: Case, settings: RunSettings, gearbox_path: str | None) -
     return values
 
 
+class FmuLog:
+    """Callbacks whose logger keeps what the FMU reports (its status categories are on even
+    without debug logging), so that a failed call is reported with the FMU's own message (the
+    field of a refused gearbox description, the step that diverged) instead of a bare status.
+    fmpy's native logger proxy keeps one logger per process, so with two instances stepping in
+    one process at once a message may reach the other's log; the study runs one thread per
+    worker process, one instance at a time."""
+
+    def __init__(self):
+        from ctypes import byref
+
+        from fmpy.fmi2 import (
+            calloc,
+            fmi2CallbackAllocateMemoryTYPE,
+            fmi2CallbackFreeMemoryTYPE,
+            fmi2CallbackFunctions,
+            fmi2CallbackLoggerTYPE,
+            free,
+        )
+        from fmpy.logging import addLoggerProxy
+
+        self.messages: list[tuple[int, str]] = []
+
+        def logger(env, instance, status, category, message):
+            self.messages.append((int(status), message.decode(errors="replace")))
+
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(logger)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(byref(cb))  # fmpy's native proxy formats the variadic arguments
+        self.callbacks = cb  # kept alive with this object, as long as the instance
+
+    def failure(self, exc, where: str = "") -> CaseFailed:
+        """The CaseFailed for an FMICallException, with the FMU's error messages."""
+        errors = [m for st, m in self.messages if st >= 3] or [m for _, m in self.messages[-3:]]
+        said = f": {'; '.join(errors)[-1500:]}" if errors else ""
+        return CaseFailed(f"{exc.function}{where} returned status {exc.status}{said}")
+
+
 def _run_slave(fmu: ExtractedFmu, start: dict, settings: RunSettings) -> np.ndarray:
+    from fmpy.fmi1 import FMICallException
     from fmpy.fmi2 import FMU2Slave
 
     md = fmu.description
@@ -173,29 +214,33 @@ def _run_slave(fmu: ExtractedFmu, start: dict, settings: RunSettings) -> np.ndar
         modelIdentifier=md.coSimulation.modelIdentifier,
         instanceName="study",
     )
-    slave.instantiate()
+    log = FmuLog()
+    slave.instantiate(callbacks=log.callbacks)
     try:
-        slave.setupExperiment(startTime=0.0, stopTime=settings.stop_time)
-        for name, value in start.items():
-            v = by_name[name]
-            if v.type == "Real":
-                slave.setReal([v.valueReference], [float(value)])
-            elif v.type in ("Integer", "Enumeration"):
-                slave.setInteger([v.valueReference], [int(value)])
-            elif v.type == "Boolean":
-                slave.setBoolean([v.valueReference], [bool(value)])
-            else:
-                slave.setString([v.valueReference], [str(value)])
-        slave.enterInitializationMode()
-        slave.exitInitializationMode()
-        out = _step_loop(slave, [by_name[n].valueReference for n in settings.outputs], settings)
+        try:
+            slave.setupExperiment(startTime=0.0, stopTime=settings.stop_time)
+            for name, value in start.items():
+                v = by_name[name]
+                if v.type == "Real":
+                    slave.setReal([v.valueReference], [float(value)])
+                elif v.type in ("Integer", "Enumeration"):
+                    slave.setInteger([v.valueReference], [int(value)])
+                elif v.type == "Boolean":
+                    slave.setBoolean([v.valueReference], [bool(value)])
+                else:
+                    slave.setString([v.valueReference], [str(value)])
+            slave.enterInitializationMode()
+            slave.exitInitializationMode()
+        except FMICallException as e:
+            raise log.failure(e) from e
+        out = _step_loop(slave, [by_name[n].valueReference for n in settings.outputs], settings, log)
         slave.terminate()
     finally:
         slave.freeInstance()
     return out
 
 
-def _step_loop(slave, vrs: list[int], settings: RunSettings) -> np.ndarray:
+def _step_loop(slave, vrs: list[int], settings: RunSettings, log: FmuLog | None = None) -> np.ndarray:
     """doStep + getReal for every sample, written straight into a preallocated array.
 
     Calls fmpy's public wrappers of the C functions (FMU2Slave.fmi2DoStep, .fmi2GetReal) with
@@ -222,7 +267,10 @@ def _step_loop(slave, vrs: list[int], settings: RunSettings) -> np.ndarray:
             do_step(comp, k * h, h, fmi2True)
             get_real(comp, vr_arr, n, cast(base + k * row_bytes, POINTER(c_double)))
     except FMICallException as e:
-        raise CaseFailed(f"{e.function} in step {k} (t = {k * h:.6g} s) returned status {e.status}") from e
+        where = f" in step {k} (t = {k * h:.6g} s)"
+        if log is not None:
+            raise log.failure(e, where) from e
+        raise CaseFailed(f"{e.function}{where} returned status {e.status}") from e
     return out
 
 
