@@ -6,8 +6,11 @@ FMU     := fmu/PlanetaryGearbox.fmu
 # Where cargo puts its output: CARGO_TARGET_DIR when set (each engineer has one), else ./target.
 TARGET_DIR := $(if $(CARGO_TARGET_DIR),$(CARGO_TARGET_DIR),target)
 QUICK   ?=
+ENSEMBLE ?=
+# Run-to-failure scenario files for `make scenario` (docs/study.md).
+SCENARIOS ?= scenarios/healthy_to_80pct_through.toml scenarios/varying_speed_and_load.toml
 
-.PHONY: all venv build fmu test test-rust test-python lint study bench clean
+.PHONY: all venv build fmu test test-rust test-python lint study scenario bench clean
 
 all: fmu
 
@@ -57,7 +60,11 @@ test-python: venv fmu
 test: lint test-rust test-python
 
 study: venv fmu
-	$(PY) -m study $(if $(QUICK),--quick) $(STUDY_ARGS)
+	$(PY) -m study $(if $(QUICK),--quick) $(if $(ENSEMBLE),--ensemble $(ENSEMBLE)) $(STUDY_ARGS)
+
+# Run-to-failure scenarios: the crack grows during each run; Parquet files in out/scenarios/.
+scenario: venv fmu
+	$(PY) -m study scenario $(SCENARIOS) $(STUDY_ARGS)
 
 bench:
 	$(CARGO) bench --bench simulate
