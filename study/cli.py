@@ -187,10 +187,12 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
     nominal: dict = {}
     nominal_failed: dict = {}
     wall_all: list[float] = []
+    cpu_all: list[float] = []
 
     def on_done(job, result, failure):
         if result is not None:
             wall_all.append(result["wall_s"])
+            cpu_all.append(result.get("cpu_s", float("nan")))
         if collector is not None and collector.owns(job):
             collector.done(job, result, failure)
         elif result is not None:
@@ -268,6 +270,9 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
         "cases_per_s_per_core": run_rate / cores,
         "mean_case_s": float(np.mean(run_times)) if run_times else float("nan"),
         "max_case_s": float(np.max(run_times)) if run_times else float("nan"),
+        # CPU seconds per run (the thread's own time: what a run costs on an idle core)
+        "mean_case_cpu_s": float(np.nanmean(cpu_all)) if cpu_all and np.isfinite(cpu_all).any() else float("nan"),
+        "total_run_cpu_s": float(np.nansum(cpu_all)) if cpu_all else 0.0,
         "simulated_s_per_case": settings.stop_time,
         "realtime_factor": settings.stop_time / float(np.mean(run_times)) if run_times else float("nan"),
         "driver": cfg.driver,

@@ -330,9 +330,12 @@ def decimate_to_fs(steps: np.ndarray, oversample: int) -> np.ndarray:
 def timed_run(runner: Runner, case: Case, settings: RunSettings, fmu: ExtractedFmu | None) -> dict:
     """What a dask task returns: the signals, the run's own wall time and where it ran.
     Non-finite samples fail the case (they would poison every indicator)."""
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     signals = runner(case, settings, fmu)
     wall = time.perf_counter() - t0
+    # CPU time of this thread (the run is single-threaded): the run's cost without the waiting
+    # that other processes on a shared host add to its wall time.
+    cpu = time.thread_time() - c0
     for name in CARRIER_OUTPUTS:
         if name not in signals:
             raise CaseFailed(f"{case.label} ({case.case_id}): output {name} missing")
@@ -348,6 +351,7 @@ def timed_run(runner: Runner, case: Case, settings: RunSettings, fmu: ExtractedF
     return {
         "signals": signals,
         "wall_s": wall,
+        "cpu_s": cpu,
         "worker": f"{socket.gethostname()}:{os.getpid()}",
     }
 

@@ -72,6 +72,7 @@ class RunStore:
                 return {
                     "signals": {k[len(SIGNAL_PREFIX):]: z[k] for k in z.files if k.startswith(SIGNAL_PREFIX)},
                     "wall_s": float(z["wall_s"]),
+                    "cpu_s": float(z["cpu_s"]) if "cpu_s" in z.files else float("nan"),
                     "worker": str(z["worker"]),
                     "resumed": True,
                 }
@@ -85,7 +86,7 @@ class RunStore:
         tmp = self._path(case, ".npz.part")
         with open(tmp, "wb") as f:
             np.savez(f, fingerprint=self.fingerprint(case), wall_s=result["wall_s"],
-                     worker=str(result["worker"]), **arrays)
+                     cpu_s=result.get("cpu_s", float("nan")), worker=str(result["worker"]), **arrays)
         os.replace(tmp, self._path(case, ".npz"))
         self._path(case, ".failed.json").unlink(missing_ok=True)
 
