@@ -169,9 +169,14 @@ def run_study(cfg: StudyConfig, runner: Runner | None = None, gearbox: Gearbox |
     collector = None
     if cfg.ensemble:
         try:
-            base_text, _ = description_text(Path(cfg.fmu), cfg.gearbox)
+            base_text, source = description_text(Path(cfg.fmu), cfg.gearbox)
         except GearboxError as e:
             print(f"error: {e}", file=sys.stderr)
+            return 2
+        if len(gearbox.stages) != 2:
+            print(f"error: {source}: the ensemble draws the quantities of the paper's two-stage "
+                  f"gearbox (docs/study.md), this description has {len(gearbox.stages)} stage(s)",
+                  file=sys.stderr)
             return 2
         draws = ens.plan(base_text, cfg.ensemble, cfg.seed, settings, ratio)
         folder = out / "ensemble"

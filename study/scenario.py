@@ -463,9 +463,10 @@ def run_scenario_task(sc: Scenario, plugin: str | None, fmu=None) -> dict:
         from distributed import get_worker
 
         fmu = get_worker().plugins[plugin].fmu
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     res = simulate(sc, fmu)
     res["wall_s"] = time.perf_counter() - t0
+    res["cpu_s"] = time.thread_time() - c0  # the run's own CPU time (single-threaded)
     res["indicators"] = window_indicators(sc, res["columns"])
     res["worker"] = f"{socket.gethostname()}:{os.getpid()}"
     return res
@@ -502,6 +503,7 @@ def metadata(sc: Scenario, res: dict, fingerprint: str, fmu_sha256: str) -> dict
         "units": json.dumps(UNITS),
         "fingerprint": fingerprint,
         "run_wall_s": repr(res["wall_s"]),
+        "run_cpu_s": repr(res.get("cpu_s", math.nan)),
         "worker": res["worker"],
     }
     return {k.encode(): str(v).encode() for k, v in meta.items()}
@@ -656,7 +658,7 @@ def run_scenarios(paths: list[Path], fmu: Path, out: Path, scheduler: str | None
                     bar.write(f"FAILED {sc.source}: {exc}")
             else:
                 done.append({"scenario": sc.source, "folder": str(folder), "resumed": False,
-                             "wall_s": res["wall_s"], "samples": len(res["columns"]["time"]),
+                             "wall_s": res["wall_s"], "cpu_s": res["cpu_s"], "samples": len(res["columns"]["time"]),
                              "windows": len(res["indicators"]["t_mid"]), "files": [str(f) for f in files]})
             fut.release()
             if bar is not None:
@@ -692,7 +694,8 @@ def main(argv: list[str] | None = None) -> int:
     done, failed = run_scenarios(a.scenarios, a.fmu, a.out, scheduler=a.scheduler, n_workers=a.workers,
                                  progress=a.progress, fresh=a.fresh, draw=a.plot)
     for d in done:
-        how = "already written" if d["resumed"] else f"{d['samples']} samples, {d['windows']} windows in {d['wall_s']:.1f} s"
+        how = ("already written" if d["resumed"] else
+               f"{d['samples']} samples, {d['windows']} windows in {d['wall_s']:.1f} s ({d['cpu_s']:.1f} s CPU)")
         print(f"{d['scenario']}: {d['folder']} ({how})")
     for f in failed:
         print(f"FAILED {f['scenario']}: {f['error']}", file=sys.stderr)
