@@ -190,17 +190,17 @@ class CsvAppender:
         self.path = Path(path)
         self.rows: list[dict] = []
         with open(self.path, "w", newline="") as f:
-            csv.DictWriter(f, COLUMNS).writeheader()
+            csv.DictWriter(f, COLUMNS, lineterminator="\n").writeheader()
 
     def append(self, r: dict) -> None:
         self.rows.append(r)
         with open(self.path, "a", newline="") as f:
-            csv.DictWriter(f, COLUMNS).writerow(r)
+            csv.DictWriter(f, COLUMNS, lineterminator="\n").writerow(r)
 
     def rewrite(self) -> None:
         tmp = self.path.with_suffix(".csv.part")
         with open(tmp, "w", newline="") as f:
-            w = csv.DictWriter(f, COLUMNS)
+            w = csv.DictWriter(f, COLUMNS, lineterminator="\n")
             w.writeheader()
             for r in sorted(self.rows, key=lambda r: r["index"]):
                 w.writerow(r)
