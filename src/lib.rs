@@ -7,7 +7,7 @@
 mod coupling_watch;
 mod fmu;
 
-pub use fmu::{GearboxFmu, GearboxState};
+pub use fmu::{GearboxError, GearboxFmu, GearboxState};
 
 /// The tables build.rs generates from `modelDescription/PlanetaryGearbox.xml`.
 pub mod model_description {

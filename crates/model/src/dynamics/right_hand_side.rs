@@ -1,0 +1,242 @@
+//! The right-hand side of the equations of motion, evaluated in preallocated scratch space:
+//! springs (meshes refreshed from the tables), rotating-frame terms, drive and brake torques,
+//! then a = M^-1 F with the inverse precomputed once (sparse rows).
+
+use super::assembly::Assembly;
+use super::buffers::{at, buf, Buf, CAPACITY};
+use super::error::ModelError;
+use super::interface::{Drive, Inputs, LoadConvention};
+use super::mesh_lookup::MeshLookup;
+use super::ports::Exchange;
+use super::sparse_rows::SparseRows;
+use crate::cholesky::CholeskyFactor;
+use crate::stiffness::StageTables;
+use nalgebra::DMatrix;
+
+/// Scratch of the stepping loop: the state being stepped and one evaluation's results, in
+/// fixed-length buffers (entries past the model's size stay 0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scratch {
+    pub q: Buf,
+    pub v: Buf,
+    pub a: Buf,
+    /// Current spring stiffnesses (constants, and the meshes refreshed every evaluation).
+    pub k: Buf,
+    pub force: Buf,
+    pub spring_force: Buf,
+}
+
+impl Scratch {
+    /// Copies (q, v, a) in.
+    pub fn load(&mut self, q: &[f64], v: &[f64], a: &[f64]) {
+        self.q[..q.len()].copy_from_slice(q);
+        self.v[..v.len()].copy_from_slice(v);
+        self.a[..a.len()].copy_from_slice(a);
+    }
+
+    /// Copies (q, v, a) out.
+    pub fn store(&self, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        q.copy_from_slice(&self.q[..q.len()]);
+        v.copy_from_slice(&self.v[..v.len()]);
+        a.copy_from_slice(&self.a[..a.len()]);
+    }
+
+    /// The buffers borrowed one by one (`Buffers`).
+    pub fn buffers(&mut self) -> Buffers<'_> {
+        Buffers {
+            q: &mut self.q,
+            v: &mut self.v,
+            a: &mut self.a,
+            k: &mut self.k,
+            force: &mut self.force,
+            spring_force: &mut self.spring_force,
+        }
+    }
+}
+
+/// The scratch's buffers as separate references, passed by value to an evaluation (and on to
+/// `forces` one by one): the stepping loop then keeps each buffer's address across the
+/// evaluations, and the compiler knows the buffers are distinct. Through `&mut Scratch` it
+/// reloaded the addresses after every evaluation and re-checked their overlap before the
+/// substep's Verlet pass, 28 instructions per substep (callgrind, docs/performance.md).
+#[derive(Debug)]
+pub struct Buffers<'a> {
+    pub q: &'a mut [f64; CAPACITY],
+    pub v: &'a mut [f64; CAPACITY],
+    pub a: &'a mut [f64; CAPACITY],
+    pub k: &'a mut [f64; CAPACITY],
+    pub force: &'a mut [f64; CAPACITY],
+    pub spring_force: &'a mut [f64; CAPACITY],
+}
+
+impl Buffers<'_> {
+    /// The same buffers for one more call.
+    #[inline(always)]
+    pub fn reborrow(&mut self) -> Buffers<'_> {
+        Buffers {
+            q: self.q,
+            v: self.v,
+            a: self.a,
+            k: self.k,
+            force: self.force,
+            spring_force: self.spring_force,
+        }
+    }
+}
+
+/// The state-independent part of a model and the evaluation of its right-hand side.
+#[derive(Debug, Clone)]
+pub struct RightHandSide {
+    pub asm: Assembly,
+    pub tables: Vec<StageTables>,
+    /// Inverse mass matrix; the prescribed drive's row is empty (it does not accelerate).
+    pub minv: SparseRows,
+    pub drive: Drive,
+    pub load: LoadConvention,
+    /// Use each mesh's cycle-mean stiffness instead of the tables (energy checks, modes).
+    pub mean_mesh: bool,
+    /// The mesh curves in the stepping loop's layout (rebuild after changing a curve).
+    pub lookup: MeshLookup,
+}
+
+impl RightHandSide {
+    /// Precomputes M^-1 over the free coordinates (the prescribed drive's row and column stay
+    /// empty) and the mesh lookup.
+    pub fn new(
+        asm: Assembly,
+        tables: Vec<StageTables>,
+        drive: Drive,
+        load: LoadConvention,
+    ) -> Result<Self, ModelError> {
+        let free = asm.free();
+        let mf = asm.mass.select_rows(&free).select_columns(&free);
+        let inv = CholeskyFactor::new(&mf, "mass matrix")?.inverse();
+        let n = asm.layout.len;
+        let mut full = DMatrix::<f64>::zeros(n, n);
+        for (a, &i) in free.iter().enumerate() {
+            for (b, &j) in free.iter().enumerate() {
+                full[(i, j)] = inv[(a, b)];
+            }
+        }
+        Ok(RightHandSide {
+            minv: SparseRows::from_dense(&full),
+            lookup: MeshLookup::new(&asm.meshes),
+            asm,
+            tables,
+            drive,
+            load,
+            mean_mesh: false,
+        })
+    }
+
+    /// Scratch for this model (the constant stiffnesses filled in).
+    pub fn new_scratch(&self) -> Scratch {
+        let mut k = buf();
+        k[..self.asm.springs.len()].copy_from_slice(&self.asm.springs.k);
+        Scratch {
+            q: buf(),
+            v: buf(),
+            a: buf(),
+            k,
+            force: buf(),
+            spring_force: buf(),
+        }
+    }
+
+    /// Stiffness of every spring at the angles `q` (constants, meshes from their curves).
+    pub fn stiffnesses(&self, q: &[f64]) -> Vec<f64> {
+        let mut s = self.new_scratch();
+        s.q[..q.len()].copy_from_slice(q);
+        self.update_meshes(&s.q, &s.v, 0.0, &mut s.k);
+        s.k[..self.asm.springs.len()].to_vec()
+    }
+
+    /// Refreshes the mesh stiffnesses in `k` for the angles in `q` (averaged over `window`
+    /// seconds at the speeds `v`, see `MeshLookup::update`).
+    #[inline]
+    pub fn update_meshes(
+        &self,
+        q: &[f64; CAPACITY],
+        v: &[f64; CAPACITY],
+        window: f64,
+        k: &mut [f64; CAPACITY],
+    ) {
+        if self.mean_mesh {
+            for m in &self.asm.meshes {
+                k[at(m.spring)] = m.mean_stiffness;
+            }
+        } else {
+            self.lookup.update(q, v, window, k);
+        }
+    }
+
+    /// Generalised forces at (q, v) into `force` (springs, rotating frame, the drive and load
+    /// torques of `inputs` about the step's `exchange` speeds, `ports`), each spring's force
+    /// into `spring_force` and its stiffness into `k`, the mesh stiffnesses averaged over the
+    /// substep of `window` seconds the evaluation stands for (0: read at the point;
+    /// `MeshLookup::update`).
+    #[inline]
+    pub fn forces(
+        &self,
+        (inputs, exchange): (&Inputs, &Exchange),
+        window: f64,
+        (q, v): (&[f64; CAPACITY], &[f64; CAPACITY]),
+        k: &mut [f64; CAPACITY],
+        force: &mut [f64; CAPACITY],
+        spring_force: &mut [f64; CAPACITY],
+    ) {
+        self.update_meshes(q, v, window, k);
+        force[..self.asm.layout.len].fill(0.0);
+        self.asm.springs.add_forces(k, q, v, force, spring_force);
+        let f = force;
+        // Rotating carrier frame at the actual carrier speed w (docs/dynamics.md): Coriolis
+        // 2 m w (v_y, -v_x), centrifugal m w^2 (x + r, y); for a planet the carrier feels the
+        // reaction -2 m r_c w zeta' of the Coriolis force on its radial motion.
+        for fr in &self.asm.frames {
+            let w = v[at(fr.carrier)];
+            let w2 = w * w;
+            let mut carrier_torque = 0.0;
+            for b in &fr.bodies {
+                let (x, y) = (at(b.x), at(b.y));
+                let (vx, vy) = (v[x], v[y]);
+                f[x] += b.mass * (2.0 * w * vy + w2 * (q[x] + b.radius));
+                f[y] += b.mass * (-2.0 * w * vx + w2 * q[y]);
+                carrier_torque -= 2.0 * b.mass * b.radius * w * vx;
+            }
+            f[at(fr.carrier)] += carrier_torque;
+        }
+        let l = &self.asm.layout;
+        if self.drive == Drive::Torque {
+            let w = v[at(l.drive)];
+            f[at(l.drive)] += inputs.drive_torque_at(w, exchange);
+        }
+        let w = v[at(l.load)];
+        f[at(l.load)] += self
+            .load
+            .on_load_rotor(inputs.load_torque_at(w, exchange), w);
+    }
+
+    /// Accelerations at (b.q, b.v) into `b.a` (`window` as in `forces`).
+    #[inline]
+    pub fn accelerations(&self, inputs: &Inputs, exchange: &Exchange, window: f64, b: Buffers<'_>) {
+        self.forces(
+            (inputs, exchange),
+            window,
+            (b.q, b.v),
+            b.k,
+            b.force,
+            b.spring_force,
+        );
+        self.minv.mul(b.force, b.a);
+    }
+
+    /// Accelerations at (q, v) into `a`, stiffnesses at the point, through a fresh scratch (not
+    /// for the stepping loop).
+    pub fn accelerations_of(&self, inputs: &Inputs, q: &[f64], v: &[f64], a: &mut [f64]) {
+        let mut s = self.new_scratch();
+        s.load(q, v, a);
+        let exchange = Exchange::of(&self.asm.layout, v);
+        self.accelerations(inputs, &exchange, 0.0, s.buffers());
+        a.copy_from_slice(&s.a[..a.len()]);
+    }
+}
