@@ -6,8 +6,11 @@ FMU     := fmu/PlanetaryGearbox.fmu
 # Where cargo puts its output: CARGO_TARGET_DIR when set (each engineer has one), else ./target.
 TARGET_DIR := $(if $(CARGO_TARGET_DIR),$(CARGO_TARGET_DIR),target)
 QUICK   ?=
+ENSEMBLE ?=
+# Run-to-failure scenario files for `make scenario` (docs/study.md).
+SCENARIOS ?= scenarios/healthy_to_80pct_through.toml scenarios/varying_speed_and_load.toml
 
-.PHONY: all venv build fmu test test-rust test-python lint study bench clean
+.PHONY: all venv build fmu test test-rust test-python lint study scenario bench clean
 
 all: fmu
 
@@ -57,7 +60,11 @@ test-python: venv fmu
 test: lint test-rust test-python
 
 study: venv fmu
-	$(PY) -m study $(if $(QUICK),--quick) $(STUDY_ARGS)
+	$(PY) -m study $(if $(QUICK),--quick) $(if $(ENSEMBLE),--ensemble $(ENSEMBLE)) $(STUDY_ARGS)
+
+# Run-to-failure scenarios: the crack grows during each run; Parquet files in out/scenarios/.
+scenario: venv fmu
+	$(PY) -m study scenario $(SCENARIOS) $(STUDY_ARGS)
 
 bench:
 	$(CARGO) bench --bench simulate
@@ -77,7 +84,7 @@ FUZZ_WORK    := fuzz/target/corpus-work/$(FUZZ_TARGET)
 # has a space, under valgrind. An absolute path: the harness makes the resource URI from it.
 SANITIZE_DIR := $(abspath $(TARGET_DIR)/sanitize)
 
-.PHONY: fuzz sanitize soak
+.PHONY: fuzz sanitize soak latency
 
 fuzz:
 	mkdir -p $(FUZZ_WORK)
@@ -93,3 +100,15 @@ sanitize: fmu
 
 soak: venv fmu
 	RUN_SOAK=1 $(PY) -m pytest -q -s tests/python/test_robust_soak.py
+
+# `make latency`: fmi2DoStep latency at 1/10240 s from a C master (tests/c/latency.c), pinned to
+# LATENCY_CPU; not part of `make test` (a timing, not a check). docs/performance.md.
+LATENCY_DIR   := $(abspath $(TARGET_DIR)/latency)
+LATENCY_STEPS ?= 100000
+LATENCY_CPU   ?= 1
+latency: fmu
+	rm -rf "$(LATENCY_DIR)"
+	mkdir -p "$(LATENCY_DIR)/fmu"
+	cd "$(LATENCY_DIR)/fmu" && unzip -q "$(abspath $(FMU))"
+	gcc -std=c11 -Wall -Wextra -Werror -O2 -o "$(LATENCY_DIR)/latency" tests/c/latency.c -ldl
+	"$(LATENCY_DIR)/latency" "$(LATENCY_DIR)/fmu" $(LATENCY_STEPS) $(LATENCY_CPU)

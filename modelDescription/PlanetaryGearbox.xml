@@ -4,8 +4,8 @@
   build.rs reads this file, generates the Rust variable table from it, and inserts the
   attributes guid (derived from this file's content) and generationDateAndTime (from
   SOURCE_DATE_EPOCH) into the root element; the packager writes the result into the FMU.
-  Value references: 1-9 parameters, 10-19 inputs, 20-29 outputs (new variables are appended
-  at the end of ModelVariables, so the indices of the existing ones stay).
+  Value references: 1-9 parameters (9 is housing1_sensor_angle), 10-19 inputs, 20-29 and from 30 on outputs (new variables
+  are appended at the end of ModelVariables, so the indices of the existing ones stay).
 -->
 <fmiModelDescription
   fmiVersion="2.0"
@@ -43,6 +43,10 @@
       <DisplayUnit name="rpm" factor="9.549296585513721"/>
       <DisplayUnit name="Hz" factor="0.15915494309189535"/>
     </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
     <Unit name="rad/s2">
       <BaseUnit s="-2" rad="1"/>
     </Unit>
@@ -54,6 +58,10 @@
     </Unit>
     <Unit name="N/m">
       <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1000"/>
     </Unit>
     <Unit name="N.m.s/rad">
       <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
@@ -116,12 +124,12 @@
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="carrier1_angular_acceleration" valueReference="20" causality="output" variability="continuous" initial="calculated"
-      description="Angular acceleration of the stage-1 carrier (the paper's simulated signal)">
+      description="Angular acceleration of the stage-1 carrier (the paper's simulated signal) through the FMU's anti-alias low-pass, designed for the communication step h and run on the internal steps: linear phase, passband to 0.4/h (ripple under 0.1 dB), at least 80 dB down from 0.5/h, so its samples are alias-free at any step. It lags by antialias_delay (26 h; docs/sensors.md); the point value is carrier1_angular_acceleration_instantaneous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="carrier2_angular_acceleration" valueReference="21" causality="output" variability="continuous" initial="calculated"
-      description="Angular acceleration of the stage-2 carrier (the output)">
+      description="Angular acceleration of the stage-2 carrier (the output) through the same anti-alias low-pass as carrier1_angular_acceleration (lag antialias_delay)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 12 -->
@@ -184,6 +192,51 @@
       description="d(load_torque)/d(output_shaft_speed) of the load model, N.m.s/rad (0: the torque is held over the step; a fan T = k w^2 gives 2 k w). Within a step the load torque is load_torque + slope (w - w0), w0 the speed at the step's start: the load is integrated implicitly, which keeps the coupling stable with stiff loads at any communication step (docs/coupling.md)">
       <Real unit="N.m.s/rad" min="0" max="1000000" start="0"/>
     </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="carrier1_angular_acceleration_instantaneous" valueReference="30" causality="output" variability="continuous" initial="calculated"
+      description="Angular acceleration of the stage-1 carrier at the end of the step, a point sample of the model's whole band (up to its highest natural frequency, 20-40 kHz): aliased when sampled at the step rate">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="carrier2_angular_acceleration_instantaneous" valueReference="31" causality="output" variability="continuous" initial="calculated"
+      description="Angular acceleration of the stage-2 carrier at the end of the step, a point sample (aliased at the step rate)">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="antialias_delay" valueReference="32" causality="output" variability="continuous" initial="calculated"
+      description="Group delay of the anti-alias low-pass of the filtered outputs, s (constant over frequency: linear phase): a filtered value reported at time t is the band-limited signal at t - antialias_delay. 26 communication steps (27 when a step is one internal step; more for steps above 1024 internal steps); 0 before the first step">
+      <Real unit="s" displayUnit="ms"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="input_shaft_angle" valueReference="33" causality="output" variability="continuous" initial="calculated"
+      description="Tachometer: angle of the drive end of the input shaft (the coordinate of input_shaft_speed), wrapped to [0, 2 pi); it passes 0 once per revolution. A point value at the end of the step, at the same instant as carrier1_angular_acceleration_instantaneous (the filtered accelerations lag it by antialias_delay)">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="carrier1_angle" valueReference="34" causality="output" variability="continuous" initial="calculated"
+      description="Tachometer: angle of the stage-1 carrier, wrapped to [0, 2 pi); planet 1 sits at this angle (docs/sensors.md)">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="carrier2_angle" valueReference="35" causality="output" variability="continuous" initial="calculated"
+      description="Tachometer: angle of the stage-2 carrier (the output), wrapped to [0, 2 pi)">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="housing1_sensor_angle" valueReference="9" causality="parameter" variability="fixed" initial="exact"
+      description="Angular position of the housing sensor on the stage-1 ring, from the axis the planet angles are measured from (planet 1 sits at carrier1_angle), rad, within a turn either way (the window is periodic)">
+      <Real unit="rad" displayUnit="deg" min="-6.3" max="6.3" start="0"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="housing1_vibration" valueReference="36" causality="output" variability="continuous" initial="calculated"
+      description="Housing sensor on the stage-1 ring at housing1_sensor_angle: the ring-planet mesh forces, each weighted by the planet-pass window (1 + cos(angle of the planet from the sensor)) / 2 (McFadden and Smith 1985; docs/sensors.md), N: proportional to the housing acceleration at the sensor. Through the same anti-alias low-pass as carrier1_angular_acceleration (lag antialias_delay)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="housing1_vibration_instantaneous" valueReference="37" causality="output" variability="continuous" initial="calculated"
+      description="housing1_vibration at the end of the step, a point value (aliased at the step rate)">
+      <Real unit="N"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <!-- Outputs come from the state at the end of each step: no direct feedthrough. -->
@@ -198,6 +251,14 @@
       <Unknown index="17" dependencies=""/>
       <Unknown index="18" dependencies=""/>
       <Unknown index="19" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
     </Outputs>
     <!-- At initialization the outputs follow from the initial state, which the inputs and the
          crack set (rigid rotation at input_speed, static mesh stiffness at the crack). -->
@@ -212,6 +273,14 @@
       <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
       <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
       <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23 30"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 20 21 22 23 30"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -11,6 +11,7 @@ use gearbox_model::dynamics::{
     Drive, Fidelity, Inputs, LoadConvention, Model, ModelError, ModelOptions, Outputs, State,
     StepError,
 };
+use gearbox_model::sensors::HistoryError;
 use serde::{Deserialize, Serialize};
 
 /// Why the gearbox FMU refused a call; each variant names the parameter, file or state part at
@@ -90,6 +91,8 @@ pub enum GearboxError {
     StateClockNotFinite,
     #[error("its outputs do not fit this gearbox")]
     StateOutputs,
+    #[error("{0}")]
+    StateFilter(#[from] HistoryError),
 }
 
 /// The gearbox model with its state, inputs and outputs of the current step.
@@ -97,6 +100,8 @@ pub struct GearboxFmu {
     model: Model,
     state: State,
     outputs: Outputs,
+    /// Substeps per step of the anti-alias design last reported to the logger.
+    logged_design: Option<usize>,
     /// How the master couples the gearbox: what it has been told once, and the watches on the
     /// exchanged torques (not part of the FMU state: they only decide about warnings).
     usage: Usage,
@@ -232,12 +237,32 @@ fn write_outputs(out: &Outputs, values: &mut Values) {
     set(
         values,
         vr::CARRIER1_ANGULAR_ACCELERATION,
-        out.carrier_angular_acceleration[0],
+        out.carrier_antialiased_angular_acceleration[0],
     );
     set(
         values,
         vr::CARRIER2_ANGULAR_ACCELERATION,
+        out.carrier_antialiased_angular_acceleration[1],
+    );
+    set(
+        values,
+        vr::CARRIER1_ANGULAR_ACCELERATION_INSTANTANEOUS,
+        out.carrier_angular_acceleration[0],
+    );
+    set(
+        values,
+        vr::CARRIER2_ANGULAR_ACCELERATION_INSTANTANEOUS,
         out.carrier_angular_acceleration[1],
+    );
+    set(values, vr::ANTIALIAS_DELAY, out.antialias_delay);
+    set(values, vr::INPUT_SHAFT_ANGLE, out.input_shaft_angle);
+    set(values, vr::CARRIER1_ANGLE, out.carrier_angle[0]);
+    set(values, vr::CARRIER2_ANGLE, out.carrier_angle[1]);
+    set(values, vr::HOUSING1_VIBRATION, out.housing_vibration);
+    set(
+        values,
+        vr::HOUSING1_VIBRATION_INSTANTANEOUS,
+        out.housing_vibration_instantaneous,
     );
     set(values, vr::INPUT_SHAFT_SPEED, out.input_shaft_speed);
     set(values, vr::OUTPUT_SHAFT_SPEED, out.output_shaft_speed);
@@ -301,13 +326,15 @@ impl FmuModel for GearboxFmu {
             drive,
             load,
         };
-        let model = Model::new(&desc, options, crack(values)).map_err(GearboxError::Build)?;
+        let mut model = Model::new(&desc, options, crack(values)).map_err(GearboxError::Build)?;
+        model.set_housing_sensor_angle(values.real(VARIABLES, vr::HOUSING1_SENSOR_ANGLE));
         let state = model.initial_state(&starting_inputs(values, drive));
         let outputs = model.new_outputs();
         Ok(GearboxFmu {
             model,
             state,
             outputs,
+            logged_design: None,
             usage: Usage::default(),
             notices: Vec::new(),
         })
@@ -340,6 +367,13 @@ impl FmuModel for GearboxFmu {
                 inputs: InputsAt::of(&inputs),
                 source,
             })?;
+        // The filter starts from a history holding the initial value (no step size is known
+        // yet): the filtered outputs start at the point values, with no delay.
+        let o = &mut self.outputs;
+        o.carrier_antialiased_angular_acceleration
+            .clone_from(&o.carrier_angular_acceleration);
+        o.antialias_delay = 0.0;
+        o.housing_vibration = o.housing_vibration_instantaneous;
         write_outputs(&self.outputs, values);
         Ok(())
     }
@@ -356,6 +390,7 @@ impl FmuModel for GearboxFmu {
                 source,
             })?;
         write_outputs(&self.outputs, values);
+        self.note_filter_design(h);
         Ok(())
     }
 
@@ -409,10 +444,14 @@ impl FmuModel for GearboxFmu {
         if !(s.time.is_finite() && s.drive_angle.is_finite()) {
             return Err(GearboxError::StateClockNotFinite);
         }
+        self.model.check_sensor_state(&s.sensors)?;
         let o = &state.outputs;
         if o.carrier_angular_acceleration.len() != self.outputs.carrier_angular_acceleration.len()
             || o.carrier_mean_angular_acceleration.len()
                 != self.outputs.carrier_mean_angular_acceleration.len()
+            || o.carrier_antialiased_angular_acceleration.len()
+                != self.outputs.carrier_antialiased_angular_acceleration.len()
+            || o.carrier_angle.len() != self.outputs.carrier_angle.len()
             || o.mesh_force.len() != self.outputs.mesh_force.len()
             || o.mesh_stiffness.len() != self.outputs.mesh_stiffness.len()
         {
@@ -423,6 +462,32 @@ impl FmuModel for GearboxFmu {
 }
 
 impl GearboxFmu {
+    /// A logEvents notice when the last step of `h` seconds had the anti-alias filter designed
+    /// for a substep count other than the one last reported.
+    fn note_filter_design(&mut self, h: f64) {
+        let Some(d) = self.model.antialias_design() else {
+            return;
+        };
+        if self.logged_design != Some(d.substeps) {
+            self.logged_design = Some(d.substeps);
+            let boxed = if d.block == 1 {
+                "at the internal step".to_string()
+            } else {
+                format!(
+                    "after a box pre-integration over {} internal steps",
+                    d.block
+                )
+            };
+            self.notices.push(Notice::Event(format!(
+                "anti-alias filter designed for a step of {h} s: {} internal steps, {} FIR taps \
+                 {boxed}, group delay {} s",
+                d.substeps,
+                d.taps.len(),
+                d.delay(h)
+            )));
+        }
+    }
+
     /// The largest torque slope a port takes: J / h_internal, so that the slope's damping
     /// c / J stays within the explicit substep's stability (c h_internal / J < 2, here with a
     /// margin of 2). For the default gearbox: load 0.00585 kg.m^2 and drive 0.005 kg.m^2 over

@@ -57,6 +57,10 @@ class RunSettings:
     driver: str = "slave"
     outputs: tuple[str, ...] = field(default=CARRIER_OUTPUTS + SHAFT_OUTPUTS)
     oversample: int = 8  # FMU steps per output sample (anti-aliasing; see the module doc)
+    # A gearbox description TOML for this run (an ensemble draw, study/ensemble.py). It travels
+    # with the task and each worker writes it once into its FMU folder; None: the payload's
+    # `--gearbox` file, or the FMU's built-in description.
+    gearbox_text: str | None = None
 
     # Output samples simulated after the analysed window and dropped, so that the decimation
     # filter's end effects fall outside it (its start effects fall in the discarded transient).
@@ -128,6 +132,16 @@ class ExtractedFmu:
             path.write_text(payload.gearbox_text)
             self.gearbox_path = str(path)
 
+    def gearbox_file(self, text: str) -> str:
+        """A file holding `text` in this folder, named by its digest: written by the first run
+        that needs it, reused by the others (an ensemble draw's description)."""
+        path = self.directory / f"gearbox-{hashlib.sha256(text.encode()).hexdigest()[:16]}.toml"
+        if not path.is_file():
+            tmp = path.with_suffix(f".{os.getpid()}.part")
+            tmp.write_text(text)
+            os.replace(tmp, path)
+        return str(path)
+
 
 Runner = Callable[[Case, RunSettings, ExtractedFmu | None], dict[str, np.ndarray]]
 
@@ -143,7 +157,48 @@ def _start_values(case: Case, settings: RunSettings, gearbox_path: str | None) -
     return values
 
 
+class FmuLog:
+    """Callbacks whose logger keeps what the FMU reports (its status categories are on even
+    without debug logging), so that a failed call is reported with the FMU's own message (the
+    field of a refused gearbox description, the step that diverged) instead of a bare status.
+    fmpy's native logger proxy keeps one logger per process, so with two instances stepping in
+    one process at once a message may reach the other's log; the study runs one thread per
+    worker process, one instance at a time."""
+
+    def __init__(self):
+        from ctypes import byref
+
+        from fmpy.fmi2 import (
+            calloc,
+            fmi2CallbackAllocateMemoryTYPE,
+            fmi2CallbackFreeMemoryTYPE,
+            fmi2CallbackFunctions,
+            fmi2CallbackLoggerTYPE,
+            free,
+        )
+        from fmpy.logging import addLoggerProxy
+
+        self.messages: list[tuple[int, str]] = []
+
+        def logger(env, instance, status, category, message):
+            self.messages.append((int(status), message.decode(errors="replace")))
+
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(logger)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(byref(cb))  # fmpy's native proxy formats the variadic arguments
+        self.callbacks = cb  # kept alive with this object, as long as the instance
+
+    def failure(self, exc, where: str = "") -> CaseFailed:
+        """The CaseFailed for an FMICallException, with the FMU's error messages."""
+        errors = [m for st, m in self.messages if st >= 3] or [m for _, m in self.messages[-3:]]
+        said = f": {'; '.join(errors)[-1500:]}" if errors else ""
+        return CaseFailed(f"{exc.function}{where} returned status {exc.status}{said}")
+
+
 def _run_slave(fmu: ExtractedFmu, start: dict, settings: RunSettings) -> np.ndarray:
+    from fmpy.fmi1 import FMICallException
     from fmpy.fmi2 import FMU2Slave
 
     md = fmu.description
@@ -159,29 +214,33 @@ def _run_slave(fmu: ExtractedFmu, start: dict, settings: RunSettings) -> np.ndar
         modelIdentifier=md.coSimulation.modelIdentifier,
         instanceName="study",
     )
-    slave.instantiate()
+    log = FmuLog()
+    slave.instantiate(callbacks=log.callbacks)
     try:
-        slave.setupExperiment(startTime=0.0, stopTime=settings.stop_time)
-        for name, value in start.items():
-            v = by_name[name]
-            if v.type == "Real":
-                slave.setReal([v.valueReference], [float(value)])
-            elif v.type in ("Integer", "Enumeration"):
-                slave.setInteger([v.valueReference], [int(value)])
-            elif v.type == "Boolean":
-                slave.setBoolean([v.valueReference], [bool(value)])
-            else:
-                slave.setString([v.valueReference], [str(value)])
-        slave.enterInitializationMode()
-        slave.exitInitializationMode()
-        out = _step_loop(slave, [by_name[n].valueReference for n in settings.outputs], settings)
+        try:
+            slave.setupExperiment(startTime=0.0, stopTime=settings.stop_time)
+            for name, value in start.items():
+                v = by_name[name]
+                if v.type == "Real":
+                    slave.setReal([v.valueReference], [float(value)])
+                elif v.type in ("Integer", "Enumeration"):
+                    slave.setInteger([v.valueReference], [int(value)])
+                elif v.type == "Boolean":
+                    slave.setBoolean([v.valueReference], [bool(value)])
+                else:
+                    slave.setString([v.valueReference], [str(value)])
+            slave.enterInitializationMode()
+            slave.exitInitializationMode()
+        except FMICallException as e:
+            raise log.failure(e) from e
+        out = _step_loop(slave, [by_name[n].valueReference for n in settings.outputs], settings, log)
         slave.terminate()
     finally:
         slave.freeInstance()
     return out
 
 
-def _step_loop(slave, vrs: list[int], settings: RunSettings) -> np.ndarray:
+def _step_loop(slave, vrs: list[int], settings: RunSettings, log: FmuLog | None = None) -> np.ndarray:
     """doStep + getReal for every sample, written straight into a preallocated array.
 
     Calls fmpy's public wrappers of the C functions (FMU2Slave.fmi2DoStep, .fmi2GetReal) with
@@ -208,7 +267,10 @@ def _step_loop(slave, vrs: list[int], settings: RunSettings) -> np.ndarray:
             do_step(comp, k * h, h, fmi2True)
             get_real(comp, vr_arr, n, cast(base + k * row_bytes, POINTER(c_double)))
     except FMICallException as e:
-        raise CaseFailed(f"{e.function} in step {k} (t = {k * h:.6g} s) returned status {e.status}") from e
+        where = f" in step {k} (t = {k * h:.6g} s)"
+        if log is not None:
+            raise log.failure(e, where) from e
+        raise CaseFailed(f"{e.function}{where} returned status {e.status}") from e
     return out
 
 
@@ -236,7 +298,8 @@ def run_fmu(case: Case, settings: RunSettings, fmu: ExtractedFmu | None) -> dict
     of every output."""
     if fmu is None:
         raise CaseFailed("no FMU was given to the runner")
-    start = _start_values(case, settings, fmu.gearbox_path)
+    gearbox = fmu.gearbox_file(settings.gearbox_text) if settings.gearbox_text is not None else fmu.gearbox_path
+    start = _start_values(case, settings, gearbox)
     if settings.driver == "slave":
         out = _run_slave(fmu, start, settings)
     elif settings.driver == "simulate_fmu":
@@ -267,9 +330,12 @@ def decimate_to_fs(steps: np.ndarray, oversample: int) -> np.ndarray:
 def timed_run(runner: Runner, case: Case, settings: RunSettings, fmu: ExtractedFmu | None) -> dict:
     """What a dask task returns: the signals, the run's own wall time and where it ran.
     Non-finite samples fail the case (they would poison every indicator)."""
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     signals = runner(case, settings, fmu)
     wall = time.perf_counter() - t0
+    # CPU time of this thread (the run is single-threaded): the run's cost without the waiting
+    # that other processes on a shared host add to its wall time.
+    cpu = time.thread_time() - c0
     for name in CARRIER_OUTPUTS:
         if name not in signals:
             raise CaseFailed(f"{case.label} ({case.case_id}): output {name} missing")
@@ -285,6 +351,7 @@ def timed_run(runner: Runner, case: Case, settings: RunSettings, fmu: ExtractedF
     return {
         "signals": signals,
         "wall_s": wall,
+        "cpu_s": cpu,
         "worker": f"{socket.gethostname()}:{os.getpid()}",
     }
 

@@ -82,6 +82,12 @@ pub enum StepError {
         substeps: f64,
         max: f64,
     },
+    /// No anti-alias filter for the sensor outputs can be designed for this step.
+    #[error("the step of {step} s: {source}")]
+    Filter {
+        step: f64,
+        source: crate::sensors::DesignError,
+    },
 }
 
 /// What the divergence check found after a step.

@@ -67,6 +67,7 @@ impl Model {
             q,
             v,
             a,
+            sensors: Default::default(),
         }
     }
 }

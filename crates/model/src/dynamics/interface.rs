@@ -1,6 +1,7 @@
 //! The plain data at the model's interface: the fixed options, the inputs of a step, the state
 //! and the outputs (serializable, so an FMU can copy and store them), and the energy.
 
+use crate::sensors::DecimatorState;
 use crate::stiffness::Fidelity;
 use serde::{Deserialize, Serialize};
 
@@ -74,6 +75,8 @@ pub struct State {
     pub a: Vec<f64>,
     /// Angle of the prescribed drive end (Drive::Speed), rad.
     pub drive_angle: f64,
+    /// History of the sensor outputs' anti-alias filter (`crate::sensors`).
+    pub sensors: DecimatorState,
 }
 
 /// What the model reports after each step (SI).
@@ -90,6 +93,21 @@ pub struct Outputs {
     /// h = 1/10240 s) and the model's modes above 20 kHz by a factor of 7 or more (its
     /// sidelobes stay below 1 / (pi f h); docs/dynamics.md).
     pub carrier_mean_angular_acceleration: Vec<f64>,
+    /// Angular acceleration of each stage's carrier through the anti-alias low-pass designed
+    /// for the step (passband to 0.4 / h, 80 dB from 0.5 / h up; `crate::sensors`), rad/s^2:
+    /// the value `antialias_delay` before the end of the step.
+    pub carrier_antialiased_angular_acceleration: Vec<f64>,
+    /// Group delay of the anti-alias low-pass, s (26 steps of h for the usual steps).
+    pub antialias_delay: f64,
+    /// The stage-1 housing sensor's signal through the anti-alias low-pass (`sensors::housing`:
+    /// the ring-planet mesh forces weighted by the planet-pass window), N.
+    pub housing_vibration: f64,
+    /// The same signal at the end of the step (point value), N.
+    pub housing_vibration_instantaneous: f64,
+    /// Angle of the drive end of the input shaft, wrapped to [0, 2 pi), rad (tachometer).
+    pub input_shaft_angle: f64,
+    /// Angle of each stage's carrier, wrapped to [0, 2 pi), rad (tachometer).
+    pub carrier_angle: Vec<f64>,
     pub input_shaft_speed: f64,
     pub output_shaft_speed: f64,
     pub input_shaft_torque: f64,

@@ -14,6 +14,7 @@ use super::right_hand_side::{RightHandSide, Scratch};
 use super::stability::{self, StepLimit};
 use crate::description::{CrackLevel, GearboxDescription};
 use crate::geometry::{stage_geometry, StageGeometry};
+use crate::sensors::{DecimatorState, Design, FilterBank, HistoryError, HousingSensor};
 use crate::stiffness::{cracked_table, stage_tables};
 
 /// The linearised model at rest with every mesh at its maximum stiffness: the stiffest the
@@ -42,6 +43,8 @@ pub struct Model {
     limits: StepLimit,
     /// Largest internal step, s: `limits.h_max` unless overridden (`set_internal_step`).
     pub(super) h_max: f64,
+    /// The anti-alias filter of the carrier accelerations and the housing sensor.
+    pub(super) sensors: FilterBank,
 }
 
 /// A copy of the state's vectors (positions, speeds, accelerations), preallocated.
@@ -111,6 +114,22 @@ impl Model {
         let limits = stability::step_limit(&stiffest(&rhs.asm))?;
         let scratch = rhs.new_scratch();
         let n = rhs.asm.layout.len;
+        let asm = &rhs.asm;
+        let carriers = asm.layout.stages.iter().map(|st| st.carrier()[2]);
+        // The housing sensor on the stage-1 ring, at angle 0 until moved: each planet's ring
+        // mesh (assembled in planet order) and the planet's place on the carrier.
+        let housing = asm.layout.stages.first().map(|st| HousingSensor {
+            carrier: st.carrier()[2],
+            planets: asm
+                .meshes
+                .iter()
+                .filter(|m| m.stage == 0 && m.ring)
+                .zip(&geometry[0].planet_angles)
+                .map(|(m, psi)| (m.spring, psi.cos(), psi.sin()))
+                .collect(),
+            angle: 0.0,
+        });
+        let sensors = FilterBank::new(carriers.collect(), housing);
         Ok(Model {
             desc: desc.clone(),
             options,
@@ -121,6 +140,7 @@ impl Model {
             saved: SavedState::new(n),
             limits,
             h_max: limits.h_max,
+            sensors,
         })
     }
 
@@ -184,6 +204,25 @@ impl Model {
 
     /// Largest internal step, s (each communication step is cut into equal substeps no longer
     /// than this).
+    /// The anti-alias filter's design for the last step's substep count (None before the first
+    /// step).
+    pub fn antialias_design(&self) -> Option<&Design> {
+        self.sensors.design()
+    }
+
+    /// Places the housing sensor on the stage-1 ring at `angle` rad (from the x axis the planet
+    /// angles are measured from). Its filtered history is kept: call before the first step.
+    pub fn set_housing_sensor_angle(&mut self, angle: f64) {
+        if let Some(h) = self.sensors.housing_mut() {
+            h.angle = angle;
+        }
+    }
+
+    /// Checks that a filter history (from a saved state) is one this model's filter takes.
+    pub fn check_sensor_state(&self, st: &DecimatorState) -> Result<(), HistoryError> {
+        self.sensors.check(st)
+    }
+
     pub fn internal_step(&self) -> f64 {
         self.h_max
     }
@@ -274,6 +313,8 @@ impl Model {
         Outputs {
             carrier_angular_acceleration: vec![0.0; self.desc.stages.len()],
             carrier_mean_angular_acceleration: vec![0.0; self.desc.stages.len()],
+            carrier_antialiased_angular_acceleration: vec![0.0; self.desc.stages.len()],
+            carrier_angle: vec![0.0; self.desc.stages.len()],
             mesh_force: vec![0.0; meshes],
             mesh_stiffness: vec![0.0; meshes],
             ..Default::default()

@@ -9,6 +9,7 @@ use super::error::{Divergence, StepError};
 use super::interface::{Drive, Inputs, Outputs, State};
 use super::model::Model;
 use super::ports::Exchange;
+use crate::sensors::{tachometer, FilterBank};
 
 /// Largest plausible angular speed of any body, rad/s (about 95 000 rpm).
 const ABSURD_SPEED: f64 = 1e4;
@@ -47,6 +48,13 @@ impl Model {
                 max: MAX_SUBSTEPS,
             });
         }
+        // Long steps round the count up so the filter's blocks end on the step (sensors).
+        let subs = FilterBank::substeps_for(subs as usize);
+        let held = (&state.a[..], &state.q[..], &self.scratch.spring_force[..]);
+        self.sensors
+            .begin(&mut state.sensors, subs, held)
+            .map_err(|source| StepError::Filter { step: h, source })?;
+        let subs = subs as f64;
         self.saved.save(state);
         let drive = self.rhs.asm.layout.drive;
         if self.options.drive == Drive::Speed {
@@ -69,6 +77,8 @@ impl Model {
         }
         for i in 1..=steps {
             self.rhs.accelerations(inputs, &exchange, dt, b.reborrow());
+            self.sensors
+                .push(&mut state.sensors, &b.a[..], &b.q[..], &b.spring_force[..]);
             if i == steps {
                 for (vi, ai) in b.v[..n].iter_mut().zip(&b.a[..n]) {
                     *vi += half * ai;
@@ -85,6 +95,7 @@ impl Model {
         if let Err(cause) = self.check(q, v) {
             let time = state.time + h;
             self.saved.restore(state);
+            self.sensors.abort(&mut state.sensors);
             return Err(StepError::Diverged { time, cause });
         }
         state.time += h;
@@ -157,6 +168,17 @@ impl Model {
             let c = st.carrier()[2];
             *o = (state.v[c] - self.saved.v[c]) / h;
         }
+        self.sensors.outputs(
+            &state.sensors,
+            &mut out.carrier_antialiased_angular_acceleration,
+            &mut out.housing_vibration,
+        );
+        out.housing_vibration_instantaneous = self
+            .sensors
+            .housing_sample(&self.scratch.q[..], &self.scratch.spring_force[..])
+            .unwrap_or(0.0);
+        out.antialias_delay = self.sensors.design().map_or(0.0, |d| d.delay(h));
+        tachometer::read(l, &state.q, out);
         out.input_shaft_speed = state.v[l.drive];
         out.output_shaft_speed = state.v[l.load];
         out.input_shaft_torque = self.scratch.spring_force[asm.input_shaft];
