@@ -43,6 +43,9 @@ pub struct Finding {
     pub steps: usize,
     /// The port's torque slope estimated from the exchanged values, N.m.s/rad.
     pub slope: f64,
+    /// The slope above which explicit coupling is unstable for the lag found, N.m.s/rad:
+    /// J / h with the delay, 2 J / h without.
+    pub limit: f64,
     /// Whether the torque followed the speed of the communication point before the last
     /// (the one-step delay of a Jacobi master) rather than the last one (a Gauss-Seidel master
     /// that steps this model first).
@@ -177,6 +180,7 @@ impl CouplingWatch {
             mean_torque: last.mean,
             steps: BLOCK * BLOCKS,
             slope,
+            limit,
             delayed,
         })
     }

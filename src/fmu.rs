@@ -541,8 +541,10 @@ impl GearboxFmu {
             )));
         }
         let shafts = &self.model.description().shafts;
+        // The drive port exchanges a torque only in drive_mode 2.
         let ports = [
             (
+                true,
                 &mut u.load,
                 inputs.load_torque,
                 self.outputs.output_shaft_speed,
@@ -553,6 +555,7 @@ impl GearboxFmu {
                 shafts.load_inertia,
             ),
             (
+                drive == Drive::Torque,
                 &mut u.drive,
                 inputs.input_torque,
                 self.outputs.input_shaft_speed,
@@ -563,18 +566,19 @@ impl GearboxFmu {
                 shafts.drive_inertia,
             ),
         ];
-        for (watch, torque, speed, name, slope_name, slope_given, j_name, j) in ports {
-            if name == "input_torque" && drive == Drive::Speed {
+        for (active, watch, torque, speed, name, slope_name, slope_given, j_name, j) in ports {
+            if !active {
                 continue;
             }
             let Some(f) = watch.observe(torque, speed, j / h) else {
                 continue;
             };
-            let (master, limit) = if f.delayed {
-                ("the one-step delay of a Jacobi master", j / h)
+            let master = if f.delayed {
+                "the one-step delay of a Jacobi master"
             } else {
-                ("the gearbox stepping before this port's model", 2.0 * j / h)
+                "the gearbox stepping before this port's model"
             };
+            let limit = f.limit;
             let estimate = format!(
                 "; the exchanged torques follow the speeds with {master} and a torque slope of about {:.3e} N.m.s/rad, above {:.3e} N.m.s/rad, the most explicit coupling takes at this step with {j_name} {j:e} kg.m^2 (stable steps: below {:.3e} s; this step: {h:e} s)",
                 f.slope.abs(),
