@@ -496,10 +496,10 @@ impl GearboxFmu {
                 )
             };
             self.notices.push(Notice::Event(format!(
-                "anti-alias filter designed for a step of {h} s: {} internal steps, {} FIR taps \
-                 {boxed}, group delay {} s",
+                "anti-alias filter designed for a step of {h} s: {} internal steps, FIR stages \
+                 {} {boxed}, group delay {} s",
                 d.substeps,
-                d.taps.len(),
+                d.describe(),
                 d.delay(h)
             )));
         }

@@ -1,25 +1,48 @@
 //! The anti-alias low-pass of the sensor outputs, designed for one communication step h cut
-//! into n substeps: passband to 0.4 / h (ripple under 0.1 dB), at least 80 dB of attenuation
-//! from 0.5 / h up, linear phase.
+//! into n substeps: passband to 0.4 / h (ripple under 0.1 dB peak to peak), at least 80 dB of
+//! attenuation from 0.5 / h up (of the whole chain, what folds onto the outputs included),
+//! linear phase.
 //!
-//! Up to `DIRECT_SUBSTEPS` substeps the filter is one Kaiser-window FIR at the substep rate
-//! (`kaiser`), of length 2 k n + 1: its group delay is k n substeps, exactly k communication
-//! steps. k is the smallest whole number of steps for which Kaiser's length rule gives the
-//! asked attenuation plus `MARGIN_DB`, lengthened while the response at the stopband edge misses
-//! it; with the transition band 0.1 / h that is k = 26 (52 n + 1 taps) for every n but 1,
-//! where k = 27.
+//! A multistage decimator (Crochiere and Rabiner, "Optimum FIR digital filter implementations
+//! for decimation, interpolation, and narrow-band filtering", IEEE Trans. ASSP 23(5), 1975;
+//! Crochiere and Rabiner, Multirate Digital Signal Processing, 1983, ch. 5): where n factors as
+//! r_1 r_2 ..., a chain of linear-phase FIR stages, stage j run at its input rate and evaluated
+//! only once per r_j input samples (its output rate). A stage before the last needs to stop
+//! only what would fold onto [0, 0.5 / h] at its output rate R: its stopband starts at
+//! R - 0.5 (per h), so its transition band is wide and it is short; the last stage, at a few
+//! samples per step, has the sharp transition [0.4, 0.5] / h. By the noble identity the chain
+//! is one FIR at the substep rate (stage j's taps spread by the product of the earlier factors,
+//! convolved) followed by the decimation to h, so its response is one amplitude function of
+//! the substep frequency (`amplitude`), aliases included. The factors are the ordered
+//! factorisation of n (at most `MAX_STAGES`) that costs the fewest multiplies per step by the
+//! stages' estimated lengths; where n does not factor (a prime, as the rigid model's 17) the
+//! chain is one stage at the substep rate.
+//!
+//! Each stage is an optimal (Parks-McClellan, `equiripple`) design where its estimated length
+//! is at most `EQUIRIPPLE_MAX_TAPS`, else a Kaiser window design (`kaiser`, as the filter was
+//! before: every tap's error is the stopband's there). The stages share the passband ripple
+//! (`RIPPLE_SHARE` of the specification, split evenly) and each stops by
+//! 80 dB + `STAGE_MARGIN_DB`; a stage's gain is nowhere above its passband peak, so the chain's
+//! attenuation at any frequency from 0.5 / h is at least the one stage's whose stopband holds
+//! it, less the others' passband gain (under 0.01 dB). Each stage is checked on a dense grid
+//! (equiripple) or at its stopband edge (Kaiser) and lengthened while it misses.
+//!
+//! The group delay is a whole number of communication steps (so a user shifts the filtered
+//! output by whole samples): stage j delays by (L_j - 1) / 2 of its input samples, the earlier
+//! stages' lengths are rounded up so that their delays are whole samples of the last stage's
+//! input, and the last stage's length makes the sum a multiple of the step.
 //!
 //! Longer steps first pre-integrate: blocks of m substeps go through a box filter of order
 //! `BOX_ORDER` (a CIC decimator: the box of m substeps convolved with itself, the exact
 //! discrete B-spline kernel of 3 m - 2 taps) to about `PER_STEP` intermediate samples per
-//! step, and the Kaiser FIR runs on those. The box's nulls sit on every multiple of the
+//! step, and the FIR chain runs on those. The box's nulls sit on every multiple of the
 //! intermediate rate, so what folds onto the band below 0.5 / h is attenuated by
 //! (0.5 / PER_STEP)^3 or more (about -95 dB at 31 samples per step); its droop at 0.4 / h is
 //! under 0.01 dB. For the blocks to end on the communication points, n is rounded up to a
-//! multiple of m (at most 1/31 more substeps, each shorter than h_max). Memory then grows as
-//! 3 n / 32 samples per channel instead of 52 n; steps needing more than `MAX_SUBSTEPS` are
-//! refused.
+//! multiple of m (at most 1/31 more substeps, each shorter than h_max); steps needing more than
+//! `MAX_SUBSTEPS` are refused.
 
+use super::equiripple::{self, Bands};
 use super::kaiser;
 use std::f64::consts::PI;
 
@@ -31,15 +54,33 @@ pub const STOPBAND_EDGE: f64 = 0.5;
 pub const STOPBAND_ATTENUATION_DB: f64 = 80.0;
 /// Largest peak-to-peak passband ripple, dB.
 pub const PASSBAND_RIPPLE_DB: f64 = 0.1;
+/// The share of `PASSBAND_RIPPLE_DB` the stages' designs may use together (their peak-to-peak
+/// ripples in dB add at most); the rest is margin.
+const RIPPLE_SHARE: f64 = 0.5;
+/// Each stage's stopband target over `STOPBAND_ATTENUATION_DB`, dB: the other stages' passband
+/// gain (at most +0.03 dB) and the grid's sampling of the sidelobes (16 points per lobe: under
+/// 0.1 dB) take from it.
+const STAGE_MARGIN_DB: f64 = 1.0;
 /// Margin over Kaiser's length rule, which is an estimate (within about 1 dB in Kaiser's own
 /// comparison with optimal designs; Oppenheim & Schafer sec. 7.6.1).
 const MARGIN_DB: f64 = 1.0;
-/// Margin of the check at the stopband edge over the asked attenuation, dB.
+/// Margin of a Kaiser design's check at its stopband edge over the asked attenuation, dB.
 const EDGE_MARGIN_DB: f64 = 0.5;
-/// Bound of the lengthening loop (the rule gives 26 steps, the shortest filter needs 27).
-const MAX_DELAY_STEPS: usize = 40;
-/// Substeps per communication step up to which the FIR runs at the substep rate (52 n + 1 taps:
-/// 53 000 taps, 0.4 MB, at the limit).
+/// Lengthenings of one stage before it is given up (the lengths are estimates within a few
+/// per cent; the Kaiser window's one-step lengthening of a 53-tap design was the most needed).
+const MAX_TRIES: usize = 16;
+/// Longest stage designed by the exchange (about 0.1 s of design at 1024 taps; longer ones, only
+/// for primes n from 31 up, take the Kaiser window, designed in closed form).
+pub const EQUIRIPPLE_MAX_TAPS: usize = 1024;
+/// Most FIR stages (three already bring every n up to 1024 that factors to within a few per
+/// cent of the fewest multiplies of any factorisation; docs/sensors.md).
+pub const MAX_STAGES: usize = 3;
+/// Cost model of the factorisation: the fixed cost of one stage evaluation per channel and of
+/// one ring write, in multiply-adds of the folded dot product (callgrind of `Decimator`: about
+/// 2.2 instructions per folded tap, 30 per evaluation, 4 per write).
+const EVALUATION_COST: f64 = 14.0;
+const WRITE_COST: f64 = 2.0;
+/// Substeps per communication step up to which the chain runs at the substep rate.
 pub const DIRECT_SUBSTEPS: usize = 1024;
 /// Intermediate samples per communication step aimed at beyond `DIRECT_SUBSTEPS`.
 pub const PER_STEP: usize = 32;
@@ -57,22 +98,46 @@ pub enum DesignError {
          takes ({max} internal steps)"
     )]
     StepTooLong { substeps: usize, max: usize },
+    #[error(
+        "no anti-alias filter stage met its specification for {substeps} internal steps per \
+         communication step"
+    )]
+    NoStage { substeps: usize },
 }
 
-/// One design: the substep structure and both stages' taps.
+/// How a stage's taps were designed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Parks-McClellan (`equiripple`).
+    Equiripple,
+    /// Kaiser window (`kaiser`).
+    Kaiser,
+}
+
+/// One FIR stage of the chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stage {
+    /// Input samples per output sample (the last stage: its input samples per step).
+    pub factor: usize,
+    /// The taps at the stage's input rate, symmetric to the bit, summing to 1.
+    pub taps: Vec<f64>,
+    pub method: Method,
+}
+
+/// One design: the substep structure, the box stage and the FIR chain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Design {
     /// Substeps per communication step the design is for (n, rounded to a multiple of `block`).
     pub substeps: usize,
     /// Substeps per intermediate sample (m; 1: no pre-integration).
     pub block: usize,
-    /// Intermediate samples per communication step (n / m).
+    /// Intermediate samples per communication step (n / m): the chain's input per step.
     pub per_step: usize,
     /// The box stage's kernel, symmetric, summing to 1 (`[1.0]` when `block` is 1).
     pub box_kernel: Vec<f64>,
-    /// The FIR's taps at the intermediate rate, symmetric, summing to 1.
-    pub taps: Vec<f64>,
-    /// The FIR's group delay in communication steps.
+    /// The FIR stages, first to last (the product of their factors is `per_step`).
+    pub stages: Vec<Stage>,
+    /// The FIR chain's group delay in communication steps.
     pub delay_steps: usize,
 }
 
@@ -112,6 +177,144 @@ fn box_kernel(block: usize) -> Vec<f64> {
     kernel
 }
 
+/// Stage `j` of the chain `factors` for `per_step` input samples per step: its input rate
+/// (samples per step) and its bands in cycles per input sample.
+fn stage_bands(per_step: usize, factors: &[usize], j: usize) -> (usize, Bands) {
+    let rate = per_step / factors[..j].iter().product::<usize>();
+    let out = rate / factors[j];
+    let stop = if j + 1 == factors.len() {
+        STOPBAND_EDGE
+    } else {
+        out as f64 - STOPBAND_EDGE
+    };
+    let ripple = 10f64.powf(RIPPLE_SHARE * PASSBAND_RIPPLE_DB / factors.len() as f64 / 20.0);
+    let bands = Bands {
+        pass: PASSBAND_EDGE / rate as f64,
+        stop: stop / rate as f64,
+        delta_pass: (ripple - 1.0) / (ripple + 1.0),
+        delta_stop: 10f64.powf(-(STOPBAND_ATTENUATION_DB + STAGE_MARGIN_DB) / 20.0),
+    };
+    (rate, bands)
+}
+
+/// The method a stage of these bands takes, and the half length (L - 1) / 2 it is estimated
+/// to need.
+fn estimate(bands: &Bands) -> (Method, usize) {
+    let taps = bands.estimated_taps();
+    if taps <= EQUIRIPPLE_MAX_TAPS {
+        (Method::Equiripple, (taps - 1).div_ceil(2))
+    } else {
+        (Method::Kaiser, kaiser_half(bands))
+    }
+}
+
+/// Kaiser's length rule for the bands (with `MARGIN_DB`), as a half length.
+fn kaiser_half(bands: &Bands) -> usize {
+    let dw = 2.0 * PI * (bands.stop - bands.pass);
+    let len = (STOPBAND_ATTENUATION_DB + MARGIN_DB - 8.0) / (2.285 * dw) + 1.0;
+    ((len - 1.0) / 2.0).ceil() as usize
+}
+
+/// The taps of `len` for the bands by `method`, if they meet them.
+fn stage_taps(len: usize, bands: &Bands, method: Method) -> Option<Vec<f64>> {
+    match method {
+        Method::Equiripple => {
+            equiripple::lowpass(len, bands).filter(|taps| equiripple::meets(taps, bands))
+        }
+        Method::Kaiser => {
+            // The rule's estimate checked where the window method's error peaks, at the
+            // stopband edge (the first sidelobe): short filters (one substep per step: 53 taps,
+            // 78.4 dB) fall short of it and get longer.
+            let dw = 2.0 * PI * (bands.stop - bands.pass);
+            let beta = kaiser::beta_for(kaiser::attenuation_for(len, dw));
+            let taps = kaiser::lowpass(len, 0.5 * (bands.pass + bands.stop), beta);
+            let floor = 10f64.powf(-(STOPBAND_ATTENUATION_DB + EDGE_MARGIN_DB) / 20.0);
+            (kaiser::amplitude(&taps, bands.stop).abs() <= floor).then_some(taps)
+        }
+    }
+}
+
+/// Half lengths that give the chain a whole number of steps of delay, from the least each stage
+/// needs (`least`): each stage before the last rounded up to a multiple of the last stage's
+/// input samples; the last one completing k steps. Returns them and k.
+fn aligned(per_step: usize, factors: &[usize], least: &[usize]) -> (Vec<usize>, usize) {
+    let k_last = factors.len() - 1;
+    // Input samples of the first stage per input sample of the last.
+    let q = per_step / factors[k_last];
+    let mut halves = Vec::with_capacity(factors.len());
+    // The earlier stages' delay in the last stage's input samples.
+    let mut earlier = 0;
+    let mut p = 1;
+    for (&r, &least) in factors[..k_last].iter().zip(least) {
+        let unit = q / p;
+        let half = least.div_ceil(unit) * unit;
+        earlier += half * p / q;
+        halves.push(half);
+        p *= r;
+    }
+    let r = factors[k_last];
+    let k = (earlier + least[k_last]).div_ceil(r);
+    halves.push(k * r - earlier);
+    (halves, k)
+}
+
+/// Multiplies per step of a chain (per channel), by the cost model.
+fn cost(per_step: usize, factors: &[usize]) -> f64 {
+    let least: Vec<usize> = (0..factors.len())
+        .map(|j| estimate(&stage_bands(per_step, factors, j).1).1)
+        .collect();
+    let (halves, _) = aligned(per_step, factors, &least);
+    let mut inputs = per_step;
+    let mut total = 0.0;
+    for (&r, half) in factors.iter().zip(halves) {
+        let evaluations = inputs / r;
+        total += evaluations as f64 * ((half + 1) as f64 + EVALUATION_COST);
+        total += inputs as f64 * WRITE_COST;
+        inputs = evaluations;
+    }
+    total
+}
+
+/// Every ordered factorisation of `n` into at most `stages` factors of 2 or more.
+fn factorisations(n: usize, stages: usize, head: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+    if n == 1 {
+        if !head.is_empty() {
+            out.push(head.clone());
+        }
+        return;
+    }
+    if stages == 0 {
+        return;
+    }
+    for r in 2..=n {
+        if n % r == 0 {
+            head.push(r);
+            factorisations(n / r, stages - 1, head, out);
+            head.pop();
+        }
+    }
+}
+
+/// The chain's factors for `per_step` input samples per step: the cheapest factorisation
+/// (fewer stages on a tie; the direct filter where nothing factors).
+pub fn plan(per_step: usize) -> Vec<usize> {
+    if per_step == 1 {
+        return vec![1];
+    }
+    let mut all = Vec::new();
+    factorisations(per_step, MAX_STAGES, &mut Vec::new(), &mut all);
+    let mut best = vec![per_step];
+    let mut best_cost = cost(per_step, &best);
+    for f in all {
+        let c = cost(per_step, &f);
+        if c < best_cost || (c == best_cost && f.len() < best.len()) {
+            best_cost = c;
+            best = f;
+        }
+    }
+    best
+}
+
 impl Design {
     /// The filter for a communication step cut into `n` substeps (n >= 1).
     pub fn for_substeps(n: usize) -> Result<Design, DesignError> {
@@ -123,26 +326,10 @@ impl Design {
             });
         }
         let (block, per_step) = structure(n);
-        // Transition band in rad per intermediate sample.
-        let dw = 2.0 * PI * (STOPBAND_EDGE - PASSBAND_EDGE) / per_step as f64;
-        let asked = STOPBAND_ATTENUATION_DB + MARGIN_DB;
-        let len = (asked - 8.0) / (2.285 * dw) + 1.0;
-        let mut delay_steps = ((len - 1.0) / (2.0 * per_step as f64)).ceil() as usize;
-        let cutoff = 0.5 * (PASSBAND_EDGE + STOPBAND_EDGE) / per_step as f64;
-        let edge = STOPBAND_EDGE / per_step as f64;
-        let floor = 10f64.powf(-(STOPBAND_ATTENUATION_DB + EDGE_MARGIN_DB) / 20.0);
-        // The rule's estimate checked where the window method's error peaks, at the stopband
-        // edge (the first sidelobe): short filters (one substep per step: 53 taps, 78.4 dB)
-        // fall short of it and get longer.
-        let taps = loop {
-            let len = 2 * delay_steps * per_step + 1;
-            let beta = kaiser::beta_for(kaiser::attenuation_for(len, dw));
-            let taps = kaiser::lowpass(len, cutoff, beta);
-            if kaiser::amplitude(&taps, edge).abs() <= floor || delay_steps >= MAX_DELAY_STEPS {
-                break taps;
-            }
-            delay_steps += 1;
-        };
+        let factors = plan(per_step);
+        let (stages, delay_steps) = chain(per_step, &factors).ok_or(DesignError::NoStage {
+            substeps: block * per_step,
+        })?;
         Ok(Design {
             substeps: block * per_step,
             block,
@@ -152,12 +339,12 @@ impl Design {
             } else {
                 box_kernel(block)
             },
-            taps,
+            stages,
             delay_steps,
         })
     }
 
-    /// Group delay of the whole filter in substeps: the FIR's k n plus the box stage's
+    /// Group delay of the whole filter in substeps: the chain's k n plus the box stage's
     /// (3 m - 3) / 2.
     pub fn delay_substeps(&self) -> f64 {
         (self.delay_steps * self.substeps) as f64 + 0.5 * (self.box_kernel.len() - 1) as f64
@@ -169,7 +356,8 @@ impl Design {
     }
 
     /// Amplitude response from the substep samples to the outputs at frequency `f` in units of
-    /// the communication rate (0 <= f <= n / 2): the box stage times the FIR, both zero-phase.
+    /// the communication rate (0 <= f <= n / 2): the box stage times each FIR stage at its
+    /// own rate, all zero-phase.
     pub fn amplitude(&self, f: f64) -> f64 {
         let per_substep = f / self.substeps as f64;
         let boxed = if self.block == 1 {
@@ -177,8 +365,93 @@ impl Design {
         } else {
             kaiser::amplitude(&self.box_kernel, per_substep)
         };
-        boxed * kaiser::amplitude(&self.taps, per_substep * self.block as f64)
+        let mut period = self.block;
+        let mut a = boxed;
+        for stage in &self.stages {
+            a *= kaiser::amplitude(&stage.taps, per_substep * period as f64);
+            period *= stage.factor;
+        }
+        a
     }
+
+    /// Multiplies per step and channel of the folded dot products (the stages' half lengths
+    /// plus their centres, times their evaluations per step).
+    pub fn multiplies_per_step(&self) -> usize {
+        let mut outputs = self.per_step;
+        self.stages
+            .iter()
+            .map(|s| {
+                outputs /= s.factor;
+                outputs * s.taps.len().div_ceil(2)
+            })
+            .sum()
+    }
+
+    /// The chain in words, for the log: "31 taps / 5, 121 taps / 3 (equiripple)".
+    pub fn describe(&self) -> String {
+        let stages: Vec<String> = self
+            .stages
+            .iter()
+            .map(|s| {
+                let how = match s.method {
+                    Method::Equiripple => "equiripple",
+                    Method::Kaiser => "Kaiser window",
+                };
+                format!("{} taps / {} ({how})", s.taps.len(), s.factor)
+            })
+            .collect();
+        stages.join(", ")
+    }
+}
+
+/// The stages of the chain `factors` and its delay in steps; `None` where a stage meets its
+/// bands at no length tried.
+fn chain(per_step: usize, factors: &[usize]) -> Option<(Vec<Stage>, usize)> {
+    let bands: Vec<(usize, Bands)> = (0..factors.len())
+        .map(|j| stage_bands(per_step, factors, j))
+        .collect();
+    let mut methods: Vec<Method> = bands.iter().map(|(_, b)| estimate(b).0).collect();
+    let mut least: Vec<usize> = bands.iter().map(|(_, b)| estimate(b).1).collect();
+    let mut taps: Vec<Option<Vec<f64>>> = vec![None; factors.len()];
+    // Stage by stage, the earlier ones first (the last one's length completes the delay):
+    // lengthened while it misses, by its alignment unit; an exchange that misses at every
+    // length tried falls back to the Kaiser window.
+    for j in 0..factors.len() {
+        for _ in 0..2 {
+            for _ in 0..MAX_TRIES {
+                let (halves, _) = aligned(per_step, factors, &least);
+                if let Some(t) = stage_taps(2 * halves[j] + 1, &bands[j].1, methods[j]) {
+                    taps[j] = Some(t);
+                    break;
+                }
+                // The next aligned length: one unit more.
+                least[j] = halves[j] + 1;
+            }
+            if taps[j].is_some() || methods[j] == Method::Kaiser {
+                break;
+            }
+            methods[j] = Method::Kaiser;
+            least[j] = kaiser_half(&bands[j].1);
+        }
+        taps[j].as_ref()?;
+    }
+    let (halves, k) = aligned(per_step, factors, &least);
+    let stages = factors
+        .iter()
+        .zip(taps)
+        .zip(methods)
+        .zip(halves)
+        .map(|(((&factor, taps), method), half)| {
+            let taps = taps.expect("every stage designed above");
+            debug_assert_eq!(taps.len(), 2 * half + 1);
+            Stage {
+                factor,
+                taps,
+                method,
+            }
+        })
+        .collect();
+    Some((stages, k))
 }
 
 #[cfg(test)]
@@ -197,25 +470,53 @@ mod tests {
         buf[..=size / 2].iter().map(|c| c.norm()).collect()
     }
 
-    /// The response of the whole decimator (box stage and FIR, the FIR's taps spread to the
-    /// substep rate) meets the specification for direct designs (1, 8 and 15 substeps:
-    /// h = 1/20480 and 1/10240 s in the paper gearbox), the largest direct one and
-    /// pre-integrated ones: peak-to-peak ripple over [0, 0.4 / h] under 0.1 dB, attenuation of
-    /// 80 dB or more over [0.5 / h, substep Nyquist]. Grid: eight or more points per stopband
-    /// lobe of the longer stage.
+    fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; a.len() + b.len() - 1];
+        for (i, x) in a.iter().enumerate() {
+            if *x != 0.0 {
+                for (j, y) in b.iter().enumerate() {
+                    out[i + j] += x * y;
+                }
+            }
+        }
+        out
+    }
+
+    /// The whole decimator as one FIR at the substep rate (the noble identity): the box kernel
+    /// convolved with each stage's taps spread by its input period in substeps.
+    fn impulse_response(d: &Design) -> Vec<f64> {
+        let mut h = d.box_kernel.clone();
+        let mut period = d.block;
+        for stage in &d.stages {
+            let mut spread = vec![0.0; (stage.taps.len() - 1) * period + 1];
+            for (i, t) in stage.taps.iter().enumerate() {
+                spread[i * period] = *t;
+            }
+            h = convolve(&h, &spread);
+            period *= stage.factor;
+        }
+        h
+    }
+
+    /// The response of the whole decimator (box stage and FIR chain, computed from the taps as
+    /// one FIR at the substep rate) meets the specification: peak-to-peak ripple over
+    /// [0, 0.4 / h] under 0.1 dB, attenuation of 80 dB or more over [0.5 / h, substep Nyquist],
+    /// which holds every band that folds onto the outputs. Substep counts: 1, 2 (the shortest
+    /// steps), 8 and 15 (h = 1/20480 and 1/10240 s in the paper gearbox), 16, 17 (a prime: the
+    /// rigid model at 1/10240 s), 30, 150, the largest direct count 1024 and pre-integrated
+    /// ones. Grid: eight or more points per sidelobe of the whole response.
     #[test]
     fn response_meets_the_specification_for_several_substep_counts() {
-        for n in [1, 2, 8, 15, 16, 150, 1024, 1025, 5000] {
+        for n in [1, 2, 8, 15, 16, 17, 30, 150, 1024, 1025, 2000, 5000] {
             let d = Design::for_substeps(n).unwrap();
             assert!(d.substeps >= n && d.substeps % d.block == 0);
-            let mut spread = vec![0.0; (d.taps.len() - 1) * d.block + 1];
-            for (i, t) in d.taps.iter().enumerate() {
-                spread[i * d.block] = *t;
-            }
-            let size = (8 * spread.len().max(d.box_kernel.len())).next_power_of_two();
-            let fir = magnitude(&spread, size);
-            let boxed = magnitude(&d.box_kernel, size);
-            let h: Vec<f64> = fir.iter().zip(&boxed).map(|(a, b)| a * b).collect();
+            assert_eq!(
+                d.stages.iter().map(|s| s.factor).product::<usize>(),
+                d.per_step
+            );
+            let kernel = impulse_response(&d);
+            let size = (8 * kernel.len()).next_power_of_two();
+            let h = magnitude(&kernel, size);
             // Grid index of a frequency in units of the communication rate.
             let at = |f: f64| f / d.substeps as f64 * size as f64;
             let pass = &h[..=at(PASSBAND_EDGE).floor() as usize];
@@ -231,7 +532,8 @@ mod tests {
                 atten >= STOPBAND_ATTENUATION_DB,
                 "n = {n}: stopband attenuation {atten} dB"
             );
-            // The closed-form response agrees with the FFT at the band edges.
+            // The closed-form response (the stages' product) agrees with the FFT at the band
+            // edges.
             for f in [PASSBAND_EDGE, STOPBAND_EDGE] {
                 let k = at(f).round() as usize;
                 let f = k as f64 / size as f64 * d.substeps as f64;
@@ -241,15 +543,87 @@ mod tests {
                 );
             }
             assert!((d.amplitude(0.0) - 1.0).abs() < 1e-12);
+            // Linear phase with the stated delay: the whole response is symmetric about it.
+            let centre = 0.5 * (kernel.len() - 1) as f64;
+            assert_eq!(centre, d.delay_substeps(), "n = {n}");
+            let asym = kernel
+                .iter()
+                .zip(kernel.iter().rev())
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(asym < 1e-15, "n = {n}: asymmetry {asym}");
+            println!(
+                "n = {n}: {} ({} multiplies a step), delay {} steps, ripple {ripple:.4} dB, \
+                 attenuation {atten:.1} dB",
+                d.describe(),
+                d.multiplies_per_step(),
+                d.delay_substeps() / d.substeps as f64
+            );
         }
     }
 
+    /// The outputs' aliases directly: for each output frequency g on a dense grid of
+    /// [0, 0.5 / h] and each substep frequency that folds onto it (k / h +- g, k >= 1, up to the
+    /// substep Nyquist), the chain's closed-form amplitude is 80 dB or more down; the
+    /// passband's peak-to-peak ripple on the same grid is under 0.1 dB. For n = 1, 2, 15, 17,
+    /// 30, 1024 and 2000.
     #[test]
-    fn delay_is_whole_steps_without_pre_integration() {
+    fn no_alias_folds_onto_the_outputs() {
+        for n in [1, 2, 15, 17, 30, 1024, 2000] {
+            let d = Design::for_substeps(n).unwrap();
+            let nyquist = 0.5 * d.substeps as f64;
+            // Points on [0, 0.5 / h]: eight per sidelobe of the last stage (its lobes, at the
+            // output rate, are the widest-spaced the chain's response folds there).
+            let last = d.stages.last().unwrap();
+            let points = 8 * last.taps.len().max(64);
+            let (mut hi, mut lo, mut worst) = (0.0f64, f64::INFINITY, 0.0f64);
+            for i in 0..=points {
+                let g = 0.5 * i as f64 / points as f64;
+                if g <= PASSBAND_EDGE {
+                    let a = d.amplitude(g);
+                    hi = hi.max(a);
+                    lo = lo.min(a);
+                } else if g >= STOPBAND_EDGE {
+                    worst = worst.max(d.amplitude(g).abs());
+                }
+                // The aliases of g (a sample of them for long steps: every k up to 64, then
+                // every k near the intermediate rates' multiples where the stages' stopbands
+                // start, and a stride).
+                let kmax = nyquist.floor() as usize;
+                for k in (1..=kmax).filter(|&k| k <= 64 || k % 31 == 0 || k % 32 <= 1) {
+                    for f in [k as f64 - g, k as f64 + g] {
+                        if f >= STOPBAND_EDGE && f <= nyquist {
+                            worst = worst.max(d.amplitude(f).abs());
+                        }
+                    }
+                }
+            }
+            let ripple = 20.0 * (hi / lo).log10();
+            let atten = -20.0 * worst.log10();
+            assert!(ripple < PASSBAND_RIPPLE_DB, "n = {n}: ripple {ripple} dB");
+            assert!(
+                atten >= STOPBAND_ATTENUATION_DB,
+                "n = {n}: alias attenuation {atten} dB"
+            );
+        }
+    }
+
+    /// The default gearbox's step (15 substeps) factors into two stages; primes run one stage
+    /// at the substep rate; the delay is whole steps without pre-integration.
+    #[test]
+    fn the_chain_factors_where_it_pays() {
         let d = Design::for_substeps(15).unwrap();
-        assert_eq!(d.delay_steps, 26);
-        assert_eq!(d.taps.len(), 52 * 15 + 1);
-        assert_eq!(d.delay(1.0 / 10240.0), 26.0 / 10240.0);
+        assert_eq!(d.stages.len(), 2, "{}", d.describe());
+        assert!(d.stages.iter().all(|s| s.method == Method::Equiripple));
+        // Against the single Kaiser FIR of 781 taps, 391 multiplies a step.
+        assert!(d.multiplies_per_step() < 391 / 2, "{}", d.describe());
+        assert_eq!(d.delay(1.0 / 10240.0), d.delay_steps as f64 / 10240.0);
+        for p in [17, 1021] {
+            assert_eq!(plan(p), vec![p]);
+        }
+        assert_eq!(plan(1), vec![1]);
+        let k = Design::for_substeps(1021).unwrap();
+        assert_eq!(k.stages[0].method, Method::Kaiser);
     }
 
     #[test]
