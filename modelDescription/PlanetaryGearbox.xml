@@ -159,7 +159,7 @@
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="carrier1_angular_acceleration" valueReference="20" causality="output" variability="continuous" initial="calculated"
-      description="Angular acceleration of the stage-1 carrier (the paper's simulated signal) through the FMU's anti-alias low-pass, designed for the communication step h and run on the internal steps: linear phase, passband to 0.4/h (ripple under 0.1 dB), at least 80 dB down from 0.5/h, so its samples are alias-free at any step. It lags by antialias_delay (26 h; docs/sensors.md); the point value is carrier1_angular_acceleration_instantaneous">
+      description="Angular acceleration of the stage-1 carrier (the paper's simulated signal) through the FMU's anti-alias low-pass, designed for the communication step h and run on the internal steps: linear phase, passband to 0.4/h (ripple under 0.1 dB), at least 80 dB down from 0.5/h, so its samples are alias-free at any step. It lags by antialias_delay (27 h at 1/10240 s; docs/sensors.md); the point value is carrier1_angular_acceleration_instantaneous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 11 -->
@@ -239,7 +239,7 @@
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="antialias_delay" valueReference="32" causality="output" variability="continuous" initial="calculated"
-      description="Group delay of the anti-alias low-pass of the filtered outputs, s (constant over frequency: linear phase): a filtered value reported at time t is the band-limited signal at t - antialias_delay. 26 communication steps (27 when a step is one internal step; more for steps above 1024 internal steps); 0 before the first step">
+      description="Group delay of the anti-alias low-pass of the filtered outputs, s (constant over frequency: linear phase): a filtered value reported at time t is the band-limited signal at t - antialias_delay. a whole number of communication steps, 26 to 29 (27 at 1/10240 s; a fraction of a step more for steps above 1024 internal steps); 0 before the first step">
       <Real unit="s" displayUnit="ms"/>
     </ScalarVariable>
     <!-- index 27 -->

@@ -9,7 +9,7 @@ The FMU is stepped at the analysis rate, h = 1/fs, and its anti-aliased outputs 
 carrier accelerations and the housing sensors go through the FMU's own anti-alias low-pass on its
 internal substeps (docs/sensors.md: passband to 0.4 fs, 80 dB from 0.5 fs up), so the samples at
 fs are alias-free with no oversampling here. That filter is linear-phase with a group delay of
-`antialias_delay` (26 steps at the usual steps, read from the FMU after the first step): the run
+`antialias_delay` (27 steps at 1/10240 s, 28 at 1/20480 s, read from the FMU after the first step): the run
 goes on for that many steps after the analysed window, and each filtered output is taken that
 many samples later than the point outputs (shaft speeds and torques), so that every analysed
 sample of every output belongs to the same instant, t = (n_discard + 1 + i) / fs.
@@ -73,8 +73,8 @@ class RunSettings:
     gearbox_text: str | None = None
 
     # Most steps of filter delay a run allows for (the simulate_fmu driver simulates this many
-    # after the window; the slave driver only the delay the FMU states): 26 at the usual steps,
-    # 27 when a step is one internal step (docs/sensors.md).
+    # after the window; the slave driver only the delay the FMU states): 26 to 29 at the usual
+    # steps (docs/sensors.md).
     MAX_DELAY = 64
 
     @property

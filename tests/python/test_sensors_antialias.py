@@ -153,16 +153,21 @@ def test_lines_match_the_same_internal_step_reference(case):
     assert np.all(np.abs(got - want) < 1.0), report
 
 
-def test_the_delay_output_states_26_steps(case):
+#: The filter's group delay in steps (docs/sensors.md): 27 at 1/10240 s (15 internal steps, two
+#: stages), 28 at 1/20480 s (8 internal steps, two stages).
+DELAY_STEPS = {10240: 27, 20480: 28}
+
+
+def test_the_delay_output_states_whole_steps(case):
     fs, h, r, _, _, _ = case
     assert r["antialias_delay"][0] == 0.0
-    assert np.all(r["antialias_delay"][1:] == pytest.approx(26 * h, rel=1e-12))
+    k = DELAY_STEPS[int(round(fs))]
+    assert np.all(r["antialias_delay"][1:] == pytest.approx(k * h, rel=1e-12))
 
 
 def test_the_filtered_output_is_the_reference_delayed(case):
-    """Shifted back by antialias_delay (26 samples), the filtered output equals the same-step
-    reference's band below 0.4 / h (where the filter's gain is 1 within 0.001 dB) within 1 % of
-    its RMS."""
+    """Shifted back by antialias_delay (27 or 28 samples), the filtered output equals the
+    same-step reference's band below 0.4 / h (where the filter's gain is 1 within 0.002 dB) within 1 % of its RMS."""
     fs, h, r, _, _, (_, ref) = case
     x = r["carrier1_angular_acceleration"]
     k = int(round(r["antialias_delay"][1] / h))

@@ -77,4 +77,5 @@ def test_the_example_runs_as_documented(fmu_path, capsys, monkeypatch):
 
 def test_the_filter_delay_is_whole_samples(runs):
     d = runs["healthy"]["antialias_delay"][1:]
-    assert np.all(d == pytest.approx(26 * H, rel=1e-12))
+    # 27 steps at 1/10240 s (docs/sensors.md).
+    assert np.all(d == pytest.approx(27 * H, rel=1e-12))

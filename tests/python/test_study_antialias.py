@@ -40,8 +40,8 @@ def test_the_filtered_and_point_outputs_of_a_run_belong_to_the_same_instants(tmp
     """On the FMU: the study's filtered carrier and housing signals against the same run's point
     values, at the dominant line 3 f_m1 = 1500 Hz, over 1 s: once aligned, equal in amplitude
     within 0.1 dB and in phase within 1 degree (measured 0.014 dB and 0.12 degree at most; the
-    point values' aliases are what differs). Unaligned, the 26 steps of delay would turn the
-    phase by 2 pi 1500 26 / 10240, i.e. 274 degrees."""
+    point values' aliases are what differs). Unaligned, the 27 steps of delay would turn the
+    phase by 2 pi 1500 27 / 10240, i.e. 1424 degrees (344 modulo 360)."""
     sys.path.insert(0, str(ROOT))
     from study.cases import HEALTHY
     from study.runner import ExtractedFmu, FmuPayload, run_fmu

@@ -84,9 +84,9 @@ def test_both_scenarios_run_and_write_parquet_with_the_model_identity(growing):
         assert meta[b"fmu_version"].decode() == md.version
         assert meta[b"scenario_toml"].decode() == growing.texts[name]
         assert b"[[stage]]" in meta[b"gearbox_toml"]
-        # Stepped at fs: the FMU's filter delay (26 steps) moved the filtered columns back.
-        assert meta[b"oversample"] == b"1" and meta[b"filtered_shift_samples"] == b"26"
-        assert float(meta[b"antialias_delay_s"]) == pytest.approx(26 / 10240, rel=1e-12)
+        # Stepped at fs: the FMU's filter delay (27 steps) moved the filtered columns back.
+        assert meta[b"oversample"] == b"1" and meta[b"filtered_shift_samples"] == b"27"
+        assert float(meta[b"antialias_delay_s"]) == pytest.approx(27 / 10240, rel=1e-12)
         for col in ("housing1_vibration", "housing2_vibration", "carrier1_angle"):
             assert col in sig, col
         _, imeta = read(folder, "indicators")

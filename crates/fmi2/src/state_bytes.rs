@@ -12,7 +12,9 @@ const MAGIC: &[u8; 8] = b"PGFMUST\0";
 /// accelerations and the filter's delay.
 /// 4: the filter's history gained the stage-2 housing sensor's channel, the outputs a housing
 /// signal per stage.
-pub const FORMAT_VERSION: u32 = 4;
+/// 5: the filter's history holds the rings of a multistage decimator (per stage, channels
+/// interleaved in groups) and each stage's position and phase.
+pub const FORMAT_VERSION: u32 = 5;
 
 /// FNV-1a, 64 bit: a checksum against corruption, not a cryptographic hash.
 fn fnv1a(bytes: &[u8]) -> u64 {

@@ -18,14 +18,12 @@
 //! stages' estimated lengths; where n does not factor (a prime, as the rigid model's 17) the
 //! chain is one stage at the substep rate.
 //!
-//! Each stage is an optimal (Parks-McClellan, `equiripple`) design where its estimated length
-//! is at most `EQUIRIPPLE_MAX_TAPS`, else a Kaiser window design (`kaiser`, as the filter was
-//! before: every tap's error is the stopband's there). The stages share the passband ripple
-//! (`RIPPLE_SHARE` of the specification, split evenly) and each stops by
-//! 80 dB + `STAGE_MARGIN_DB`; a stage's gain is nowhere above its passband peak, so the chain's
-//! attenuation at any frequency from 0.5 / h is at least the one stage's whose stopband holds
-//! it, less the others' passband gain (under 0.01 dB). Each stage is checked on a dense grid
-//! (equiripple) or at its stopband edge (Kaiser) and lengthened while it misses.
+//! Each stage is a Kaiser-window design (`kaiser`): its length from Kaiser's rule for 80 dB plus
+//! `MARGIN_DB`, checked at its stopband edge (where the window method's error peaks) and
+//! lengthened while it misses. The window's passband error equals its stopband error (1e-4:
+//! 0.002 dB of ripple per stage), so the stages' ripples sum far under 0.1 dB; its gain is
+//! nowhere above the passband's, so the chain's attenuation at any frequency from 0.5 / h is at
+//! least the one stage's whose stopband holds it, less the others' passband gain (1e-4).
 //!
 //! The group delay is a whole number of communication steps (so a user shifts the filtered
 //! output by whole samples): stage j delays by (L_j - 1) / 2 of its input samples, the earlier
@@ -42,7 +40,6 @@
 //! multiple of m (at most 1/31 more substeps, each shorter than h_max); steps needing more than
 //! `MAX_SUBSTEPS` are refused.
 
-use super::equiripple::{self, Bands};
 use super::kaiser;
 use std::f64::consts::PI;
 
@@ -54,24 +51,17 @@ pub const STOPBAND_EDGE: f64 = 0.5;
 pub const STOPBAND_ATTENUATION_DB: f64 = 80.0;
 /// Largest peak-to-peak passband ripple, dB.
 pub const PASSBAND_RIPPLE_DB: f64 = 0.1;
-/// The share of `PASSBAND_RIPPLE_DB` the stages' designs may use together (their peak-to-peak
-/// ripples in dB add at most); the rest is margin.
-const RIPPLE_SHARE: f64 = 0.5;
-/// Each stage's stopband target over `STOPBAND_ATTENUATION_DB`, dB: the other stages' passband
-/// gain (at most +0.03 dB) and the grid's sampling of the sidelobes (16 points per lobe: under
-/// 0.1 dB) take from it.
-const STAGE_MARGIN_DB: f64 = 1.0;
 /// Margin over Kaiser's length rule, which is an estimate (within about 1 dB in Kaiser's own
 /// comparison with optimal designs; Oppenheim & Schafer sec. 7.6.1).
 const MARGIN_DB: f64 = 1.0;
-/// Margin of a Kaiser design's check at its stopband edge over the asked attenuation, dB.
+/// Margin of a stage's check at its stopband edge over the asked attenuation, dB.
 const EDGE_MARGIN_DB: f64 = 0.5;
-/// Lengthenings of one stage before it is given up (the lengths are estimates within a few
-/// per cent; the Kaiser window's one-step lengthening of a 53-tap design was the most needed).
+/// Lengthenings of one stage before it is given up (the rule is within about 1 dB; the 53-tap
+/// design of one substep per step needs one step more).
 const MAX_TRIES: usize = 16;
-/// Longest stage designed by the exchange (about 0.1 s of design at 1024 taps; longer ones, only
-/// for primes n from 31 up, take the Kaiser window, designed in closed form).
-pub const EQUIRIPPLE_MAX_TAPS: usize = 1024;
+/// Longest stage checked on a dense grid (`stage_taps`: 8 L points of L / 2 products each, about
+/// 30 ms at this length).
+const GRID_CHECK_TAPS: usize = 2048;
 /// Most FIR stages (three already bring every n up to 1024 that factors to within a few per
 /// cent of the fewest multiplies of any factorisation; docs/sensors.md).
 pub const MAX_STAGES: usize = 3;
@@ -105,15 +95,6 @@ pub enum DesignError {
     NoStage { substeps: usize },
 }
 
-/// How a stage's taps were designed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Method {
-    /// Parks-McClellan (`equiripple`).
-    Equiripple,
-    /// Kaiser window (`kaiser`).
-    Kaiser,
-}
-
 /// One FIR stage of the chain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stage {
@@ -121,7 +102,6 @@ pub struct Stage {
     pub factor: usize,
     /// The taps at the stage's input rate, symmetric to the bit, summing to 1.
     pub taps: Vec<f64>,
-    pub method: Method,
 }
 
 /// One design: the substep structure, the box stage and the FIR chain.
@@ -177,6 +157,13 @@ fn box_kernel(block: usize) -> Vec<f64> {
     kernel
 }
 
+/// A stage's band edges in cycles per input sample (its stopband runs to 0.5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Bands {
+    pass: f64,
+    stop: f64,
+}
+
 /// Stage `j` of the chain `factors` for `per_step` input samples per step: its input rate
 /// (samples per step) and its bands in cycles per input sample.
 fn stage_bands(per_step: usize, factors: &[usize], j: usize) -> (usize, Bands) {
@@ -187,25 +174,11 @@ fn stage_bands(per_step: usize, factors: &[usize], j: usize) -> (usize, Bands) {
     } else {
         out as f64 - STOPBAND_EDGE
     };
-    let ripple = 10f64.powf(RIPPLE_SHARE * PASSBAND_RIPPLE_DB / factors.len() as f64 / 20.0);
     let bands = Bands {
         pass: PASSBAND_EDGE / rate as f64,
         stop: stop / rate as f64,
-        delta_pass: (ripple - 1.0) / (ripple + 1.0),
-        delta_stop: 10f64.powf(-(STOPBAND_ATTENUATION_DB + STAGE_MARGIN_DB) / 20.0),
     };
     (rate, bands)
-}
-
-/// The method a stage of these bands takes, and the half length (L - 1) / 2 it is estimated
-/// to need.
-fn estimate(bands: &Bands) -> (Method, usize) {
-    let taps = bands.estimated_taps();
-    if taps <= EQUIRIPPLE_MAX_TAPS {
-        (Method::Equiripple, (taps - 1).div_ceil(2))
-    } else {
-        (Method::Kaiser, kaiser_half(bands))
-    }
 }
 
 /// Kaiser's length rule for the bands (with `MARGIN_DB`), as a half length.
@@ -215,23 +188,39 @@ fn kaiser_half(bands: &Bands) -> usize {
     ((len - 1.0) / 2.0).ceil() as usize
 }
 
-/// The taps of `len` for the bands by `method`, if they meet them.
-fn stage_taps(len: usize, bands: &Bands, method: Method) -> Option<Vec<f64>> {
-    match method {
-        Method::Equiripple => {
-            equiripple::lowpass(len, bands).filter(|taps| equiripple::meets(taps, bands))
+/// The Kaiser-window taps of `len` for the bands, if they meet them. Checked on a grid of 8 L
+/// points over [0, 0.5] (16 per sidelobe) up to `GRID_CHECK_TAPS`: the stopband at most the
+/// floor, and no gain anywhere above the passband's peak (so a stage's transition band never
+/// lifts what a later stage stops); longer ones (single stages of primes n from 53 up) at their
+/// stopband edge alone, where the window method's error peaks for long windows. Short windows
+/// fall short of Kaiser's rule (one substep per step: 53 taps, 78.4 dB at the edge) and get
+/// longer.
+fn stage_taps(len: usize, bands: &Bands) -> Option<Vec<f64>> {
+    let dw = 2.0 * PI * (bands.stop - bands.pass);
+    let beta = kaiser::beta_for(kaiser::attenuation_for(len, dw));
+    let taps = kaiser::lowpass(len, 0.5 * (bands.pass + bands.stop), beta);
+    let floor = 10f64.powf(-(STOPBAND_ATTENUATION_DB + EDGE_MARGIN_DB) / 20.0);
+    if kaiser::amplitude(&taps, bands.stop).abs() > floor {
+        return None;
+    }
+    if len <= GRID_CHECK_TAPS {
+        let points = 8 * len;
+        let a = kaiser::amplitude_grid(&taps, points);
+        let f = |k: usize| 0.5 * k as f64 / points as f64;
+        let (mut pass, mut stop, mut all) = (0.0f64, 0.0f64, 0.0f64);
+        for (k, a) in a.iter().enumerate() {
+            if f(k) <= bands.pass {
+                pass = pass.max(*a);
+            } else if f(k) >= bands.stop {
+                stop = stop.max(a.abs());
+            }
+            all = all.max(a.abs());
         }
-        Method::Kaiser => {
-            // The rule's estimate checked where the window method's error peaks, at the
-            // stopband edge (the first sidelobe): short filters (one substep per step: 53 taps,
-            // 78.4 dB) fall short of it and get longer.
-            let dw = 2.0 * PI * (bands.stop - bands.pass);
-            let beta = kaiser::beta_for(kaiser::attenuation_for(len, dw));
-            let taps = kaiser::lowpass(len, 0.5 * (bands.pass + bands.stop), beta);
-            let floor = 10f64.powf(-(STOPBAND_ATTENUATION_DB + EDGE_MARGIN_DB) / 20.0);
-            (kaiser::amplitude(&taps, bands.stop).abs() <= floor).then_some(taps)
+        if stop > floor || all > pass {
+            return None;
         }
     }
+    Some(taps)
 }
 
 /// Half lengths that give the chain a whole number of steps of delay, from the least each stage
@@ -261,7 +250,7 @@ fn aligned(per_step: usize, factors: &[usize], least: &[usize]) -> (Vec<usize>, 
 /// Multiplies per step of a chain (per channel), by the cost model.
 fn cost(per_step: usize, factors: &[usize]) -> f64 {
     let least: Vec<usize> = (0..factors.len())
-        .map(|j| estimate(&stage_bands(per_step, factors, j).1).1)
+        .map(|j| kaiser_half(&stage_bands(per_step, factors, j).1))
         .collect();
     let (halves, _) = aligned(per_step, factors, &least);
     let mut inputs = per_step;
@@ -387,18 +376,13 @@ impl Design {
             .sum()
     }
 
-    /// The chain in words, for the log: "31 taps / 5, 121 taps / 3 (equiripple)".
+    /// The chain in words, for the log: "41 taps / 5, 157 taps / 3" (each stage's taps and
+    /// decimation factor).
     pub fn describe(&self) -> String {
         let stages: Vec<String> = self
             .stages
             .iter()
-            .map(|s| {
-                let how = match s.method {
-                    Method::Equiripple => "equiripple",
-                    Method::Kaiser => "Kaiser window",
-                };
-                format!("{} taps / {} ({how})", s.taps.len(), s.factor)
-            })
+            .map(|s| format!("{} taps / {}", s.taps.len(), s.factor))
             .collect();
         stages.join(", ")
     }
@@ -407,49 +391,30 @@ impl Design {
 /// The stages of the chain `factors` and its delay in steps; `None` where a stage meets its
 /// bands at no length tried.
 fn chain(per_step: usize, factors: &[usize]) -> Option<(Vec<Stage>, usize)> {
-    let bands: Vec<(usize, Bands)> = (0..factors.len())
-        .map(|j| stage_bands(per_step, factors, j))
+    let bands: Vec<Bands> = (0..factors.len())
+        .map(|j| stage_bands(per_step, factors, j).1)
         .collect();
-    let mut methods: Vec<Method> = bands.iter().map(|(_, b)| estimate(b).0).collect();
-    let mut least: Vec<usize> = bands.iter().map(|(_, b)| estimate(b).1).collect();
-    let mut taps: Vec<Option<Vec<f64>>> = vec![None; factors.len()];
+    let mut least: Vec<usize> = bands.iter().map(kaiser_half).collect();
+    let mut taps: Vec<Vec<f64>> = Vec::with_capacity(factors.len());
     // Stage by stage, the earlier ones first (the last one's length completes the delay):
-    // lengthened while it misses, by its alignment unit; an exchange that misses at every
-    // length tried falls back to the Kaiser window.
-    for j in 0..factors.len() {
-        for _ in 0..2 {
-            for _ in 0..MAX_TRIES {
-                let (halves, _) = aligned(per_step, factors, &least);
-                if let Some(t) = stage_taps(2 * halves[j] + 1, &bands[j].1, methods[j]) {
-                    taps[j] = Some(t);
-                    break;
-                }
-                // The next aligned length: one unit more.
-                least[j] = halves[j] + 1;
-            }
-            if taps[j].is_some() || methods[j] == Method::Kaiser {
+    // lengthened while it misses, to its next aligned length.
+    for (j, bands) in bands.iter().enumerate() {
+        let mut designed = None;
+        for _ in 0..MAX_TRIES {
+            let (halves, _) = aligned(per_step, factors, &least);
+            designed = stage_taps(2 * halves[j] + 1, bands);
+            if designed.is_some() {
                 break;
             }
-            methods[j] = Method::Kaiser;
-            least[j] = kaiser_half(&bands[j].1);
+            least[j] = halves[j] + 1;
         }
-        taps[j].as_ref()?;
+        taps.push(designed?);
     }
-    let (halves, k) = aligned(per_step, factors, &least);
+    let (_, k) = aligned(per_step, factors, &least);
     let stages = factors
         .iter()
         .zip(taps)
-        .zip(methods)
-        .zip(halves)
-        .map(|(((&factor, taps), method), half)| {
-            let taps = taps.expect("every stage designed above");
-            debug_assert_eq!(taps.len(), 2 * half + 1);
-            Stage {
-                factor,
-                taps,
-                method,
-            }
-        })
+        .map(|(&factor, taps)| Stage { factor, taps })
         .collect();
     Some((stages, k))
 }
@@ -614,7 +579,6 @@ mod tests {
     fn the_chain_factors_where_it_pays() {
         let d = Design::for_substeps(15).unwrap();
         assert_eq!(d.stages.len(), 2, "{}", d.describe());
-        assert!(d.stages.iter().all(|s| s.method == Method::Equiripple));
         // Against the single Kaiser FIR of 781 taps, 391 multiplies a step.
         assert!(d.multiplies_per_step() < 391 / 2, "{}", d.describe());
         assert_eq!(d.delay(1.0 / 10240.0), d.delay_steps as f64 / 10240.0);
@@ -622,8 +586,6 @@ mod tests {
             assert_eq!(plan(p), vec![p]);
         }
         assert_eq!(plan(1), vec![1]);
-        let k = Design::for_substeps(1021).unwrap();
-        assert_eq!(k.stages[0].method, Method::Kaiser);
     }
 
     #[test]

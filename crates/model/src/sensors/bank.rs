@@ -6,7 +6,7 @@
 //! diverged.
 
 use super::antialias::{self, Design, DesignError};
-use super::decimator::{Decimator, DecimatorState, HistoryError, Undo};
+use super::decimator::{Decimator, DecimatorState, HistoryError, Undo, LANES};
 use super::housing::{HousingSensor, Window};
 
 #[derive(Debug, Clone)]
@@ -23,7 +23,8 @@ pub struct FilterBank {
     /// computes the same one; `housing_samples` leaves it at the step's end, where the next
     /// step starts).
     windows: Vec<Window>,
-    /// One substep's samples, channel by channel.
+    /// One substep's samples, channel by channel, padded with zeros to whole groups of `LANES`
+    /// (`Decimator::push`).
     samples: Vec<f64>,
 }
 
@@ -32,7 +33,7 @@ impl FilterBank {
         let held = vec![0.0; coordinates.len() + housing.len()];
         FilterBank {
             windows: vec![Window::default(); housing.len()],
-            samples: held.clone(),
+            samples: vec![0.0; held.len().div_ceil(LANES) * LANES],
             coordinates,
             housing,
             decimator: None,
@@ -129,12 +130,21 @@ impl FilterBank {
     pub fn outputs(&self, st: &DecimatorState, out: &mut [f64], housing: &mut [f64]) {
         if let Some(dec) = &self.decimator {
             if st.substeps == dec.design.substeps {
+                // One pass over the last stage's taps per group of `LANES` channels.
                 let n = self.coordinates.len();
-                for (c, o) in out.iter_mut().enumerate().take(n) {
-                    *o = dec.output(st, c);
-                }
-                for (c, o) in housing.iter_mut().enumerate().take(self.housing.len()) {
-                    *o = dec.output(st, n + c);
+                let mut group = [0.0; LANES];
+                for c in 0..self.channels() {
+                    if c % LANES == 0 {
+                        group = dec.output_group(st, c / LANES);
+                    }
+                    let y = group[c % LANES];
+                    if c < n {
+                        if let Some(o) = out.get_mut(c) {
+                            *o = y;
+                        }
+                    } else if let Some(o) = housing.get_mut(c - n) {
+                        *o = y;
+                    }
                 }
             }
         }

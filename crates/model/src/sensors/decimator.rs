@@ -105,37 +105,56 @@ fn dot(taps: &[f64], x: &[f64]) -> f64 {
     total(&acc, tail)
 }
 
-/// `dot` for symmetric taps (t_k = t_{n-1-k}, as every design's: `kaiser::lowpass`), folded:
-/// sum over the first half of t_k (x_k + x_{n-1-k}), plus the centre tap's product for odd n.
-/// Half the multiplies and three quarters of the loads of `dot`; the same sum to rounding (the
-/// folded pairs are rounded before their product).
-fn dot_symmetric(taps: &[f64], x: &[f64]) -> f64 {
+/// Channels filtered together: the FIR rings interleave groups of `LANES` channels (sample i of
+/// channel c at i LANES + c within its group), so one pass over a stage's taps filters a whole
+/// group, in two-lane vector operations (the plain x86-64 build's SSE2) without shuffles. The
+/// paper gearbox's four channels (two carriers, two housing sensors) are one group; channels
+/// past the last are held at 0.
+pub const LANES: usize = 4;
+
+/// `dot` for symmetric taps (t_k = t_{n-1-k}, as every design's: `kaiser::lowpass`),
+/// folded, for `LANES` interleaved channels at once (`x` holds
+/// taps.len() samples of each, oldest first): sum over the first half of
+/// t_k (x_k + x_{n-1-k}), plus the centre tap's product for odd n. Half the multiplies of `dot`;
+/// the same sum to rounding (the folded pairs are rounded before their product). Two partial
+/// sums per channel (even and odd taps), in a fixed order, so the result is the same on every
+/// run.
+#[inline]
+fn dot_symmetric_lanes(taps: &[f64], x: &[f64]) -> [f64; LANES] {
     let n = taps.len();
     let half = n / 2;
-    let (t, low) = (taps[..half].chunks_exact(W), x[..half].chunks_exact(W));
-    let (t_rest, low_rest) = (t.remainder(), low.remainder());
-    // x_{n-1-k} for k in the first half: the upper half read backwards, chunk by chunk.
-    let high = x[n - half..n].rchunks_exact(W);
-    let high_rest = high.remainder();
-    let mut acc = [0.0; W];
-    for ((t, a), b) in t.zip(low).zip(high) {
-        let t: &[f64; W] = t.try_into().expect("chunks of W");
-        let a: &[f64; W] = a.try_into().expect("chunks of W");
-        let b: &[f64; W] = b.try_into().expect("chunks of W");
-        for k in 0..W {
-            acc[k] += (a[k] + b[W - 1 - k]) * t[k];
+    let (low, rest) = x[..n * LANES].split_at(half * LANES);
+    let (centre, high) = rest.split_at((n - 2 * half) * LANES);
+    let t = taps[..half].chunks_exact(2);
+    let a = low.chunks_exact(2 * LANES);
+    // x_{n-1-k} for k in the first half: the upper half read backwards, two samples a chunk.
+    let b = high.rchunks_exact(2 * LANES);
+    let (t_rest, a_rest, b_rest) = (t.remainder(), a.remainder(), b.remainder());
+    let mut even = [0.0; LANES];
+    let mut odd = [0.0; LANES];
+    for ((t, a), b) in t.zip(a).zip(b) {
+        let a: &[f64; 2 * LANES] = a.try_into().expect("chunks of 2 LANES");
+        let b: &[f64; 2 * LANES] = b.try_into().expect("chunks of 2 LANES");
+        for c in 0..LANES {
+            even[c] += (a[c] + b[LANES + c]) * t[0];
+            odd[c] += (a[LANES + c] + b[c]) * t[1];
         }
     }
-    let mut tail: f64 = low_rest
-        .iter()
-        .zip(high_rest.iter().rev())
-        .zip(t_rest)
-        .map(|((a, b), t)| (a + b) * t)
-        .sum();
-    if n % 2 == 1 {
-        tail += taps[half] * x[half];
+    let mut out = [0.0; LANES];
+    for c in 0..LANES {
+        out[c] = even[c] + odd[c];
     }
-    total(&acc, tail)
+    if let [t] = t_rest {
+        for c in 0..LANES {
+            out[c] += (a_rest[c] + b_rest[c]) * t;
+        }
+    }
+    if let Some(&t) = taps.get(half).filter(|_| n % 2 == 1) {
+        for c in 0..LANES {
+            out[c] += centre[c] * t;
+        }
+    }
+    out
 }
 
 /// The design and the channels it filters, with each stage's ring layout.
@@ -143,6 +162,12 @@ fn dot_symmetric(taps: &[f64], x: &[f64]) -> f64 {
 pub struct Decimator {
     pub design: Design,
     pub channels: usize,
+    /// Channel groups of `LANES`.
+    groups: usize,
+    /// The first stage's ring and factor (0: the first stage is the last), kept apart for the
+    /// substeps' path.
+    first: Ring,
+    first_factor: usize,
     /// Per stage: where its rings start in `fir_ring`, its taps count, and how many ring
     /// entries a step overwrites (its inputs per step, at most the ring).
     rings: Vec<Ring>,
@@ -155,8 +180,16 @@ struct Ring {
     written: usize,
 }
 
+impl Ring {
+    /// Values of one group's doubled ring.
+    fn group_size(&self) -> usize {
+        2 * self.len * LANES
+    }
+}
+
 impl Decimator {
     pub fn new(design: Design, channels: usize) -> Decimator {
+        let groups = channels.div_ceil(LANES);
         let mut start = 0;
         let mut per_step = design.per_step;
         let rings = design
@@ -169,14 +202,23 @@ impl Decimator {
                     len,
                     written: per_step.min(len),
                 };
-                start += 2 * len * channels;
+                start += ring.group_size() * groups;
                 per_step /= s.factor;
                 ring
             })
-            .collect();
+            .collect::<Vec<Ring>>();
+        let first = rings[0];
+        let first_factor = if design.stages.len() > 1 {
+            design.stages[0].factor
+        } else {
+            0
+        };
         Decimator {
             design,
             channels,
+            groups,
+            first,
+            first_factor,
             rings,
         }
     }
@@ -190,7 +232,10 @@ impl Decimator {
     }
 
     fn fir_size(&self) -> usize {
-        self.rings.iter().map(|r| 2 * r.len * self.channels).sum()
+        self.rings
+            .iter()
+            .map(|r| r.group_size() * self.groups)
+            .sum()
     }
 
     /// A history of this design in which every channel has held `values` forever (a filter
@@ -206,9 +251,13 @@ impl Decimator {
         for &x in values.iter().take(self.channels) {
             st.box_ring.extend(std::iter::repeat_n(x, 2 * b));
         }
+        let held = |c: usize| values.get(c).copied().filter(|_| c < self.channels);
         for ring in &self.rings {
-            for &x in values.iter().take(self.channels) {
-                st.fir_ring.extend(std::iter::repeat_n(x, 2 * ring.len));
+            for g in 0..self.groups {
+                for _ in 0..2 * ring.len {
+                    st.fir_ring
+                        .extend((0..LANES).map(|l| held(g * LANES + l).unwrap_or(0.0)));
+                }
             }
         }
         st.fir_pos.clear();
@@ -252,16 +301,17 @@ impl Decimator {
             return Err(HistoryError::NotFinite);
         }
         // Each ring holds its samples twice over (`save` and the dot products read either copy).
-        let twice = |ring: &[f64], len: usize| {
-            len == 0 || ring.chunks_exact(2 * len).all(|r| r[..len] == r[len..])
+        let twice = |ring: &[f64], size: usize| {
+            size == 0
+                || ring
+                    .chunks_exact(size)
+                    .all(|r| r[..size / 2] == r[size / 2..])
         };
         let fir_twice = self.rings.iter().all(|r| {
-            twice(
-                &st.fir_ring[r.start..r.start + 2 * r.len * self.channels],
-                r.len,
-            )
+            let size = r.group_size();
+            twice(&st.fir_ring[r.start..r.start + size * self.groups], size)
         });
-        if !twice(&st.box_ring, b) || !fir_twice {
+        if !twice(&st.box_ring, 2 * b) || !fir_twice {
             return Err(HistoryError::NotTwice);
         }
         Ok(())
@@ -281,12 +331,14 @@ impl Decimator {
         undo.box_ring.clone_from(&st.box_ring);
         // A step overwrites ring positions p .. p + written (mod len) of each stage; each ring
         // holds its samples twice over, so they are the contiguous p .. p + written
-        // (p < len, written <= len).
+        // (p < len, written <= len), LANES values each.
         undo.fir_old.clear();
         for (ring, &p) in self.rings.iter().zip(&st.fir_pos) {
-            let rings = &st.fir_ring[ring.start..ring.start + 2 * ring.len * self.channels];
-            for r in rings.chunks_exact(2 * ring.len) {
-                undo.fir_old.extend_from_slice(&r[p..p + ring.written]);
+            let size = ring.group_size();
+            let rings = &st.fir_ring[ring.start..ring.start + size * self.groups];
+            for r in rings.chunks_exact(size) {
+                undo.fir_old
+                    .extend_from_slice(&r[p * LANES..(p + ring.written) * LANES]);
             }
         }
     }
@@ -304,12 +356,13 @@ impl Decimator {
         st.box_ring.clone_from(&undo.box_ring);
         let mut old = &undo.fir_old[..];
         for (ring, &p) in self.rings.iter().zip(&undo.fir_pos) {
-            let (len, w) = (ring.len, ring.written);
             // Positions p .. p + w of the doubled ring, and their copies: + len for those
-            // below len, - len for those at len and above.
+            // below len, - len for those at len and above (in units of LANES values).
+            let (len, w, size) = (ring.len * LANES, ring.written * LANES, ring.group_size());
+            let p = p * LANES;
             let low = w.min(len - p);
-            let rings = &mut st.fir_ring[ring.start..ring.start + 2 * len * self.channels];
-            for r in rings.chunks_exact_mut(2 * len) {
+            let rings = &mut st.fir_ring[ring.start..ring.start + size * self.groups];
+            for r in rings.chunks_exact_mut(size) {
                 let (saved, rest) = old.split_at(w);
                 r[p..p + w].copy_from_slice(saved);
                 r[p + len..p + len + low].copy_from_slice(&saved[..low]);
@@ -319,16 +372,51 @@ impl Decimator {
         }
     }
 
-    /// One substep's samples, `samples[c]` for channel c (as many as the channels).
+    /// Writes channel c's input `x(c)` at the first stage's ring position `pos`, both copies,
+    /// and moves the position on.
+    #[inline(always)]
+    fn write_first(&self, fir_ring: &mut [f64], pos: &mut usize, x: impl Fn(usize) -> f64) {
+        let ring = self.first;
+        let p = *pos;
+        let half = ring.len * LANES;
+        for c in 0..self.channels {
+            let i = ring.start + (c / LANES) * ring.group_size() + p * LANES + c % LANES;
+            let y = x(c);
+            fir_ring[i] = y;
+            fir_ring[i + half] = y;
+        }
+        *pos = if p + 1 == ring.len { 0 } else { p + 1 };
+    }
+
+    /// One substep's samples, `samples[c]` for channel c (as many as the channels, or padded
+    /// with zeros to whole groups of `LANES`, which writes them faster).
     #[inline]
     pub fn push(&self, st: &mut DecimatorState, samples: &[f64]) {
+        let padded = samples;
+        let samples = &samples[..self.channels];
         let b = self.box_len();
         if b == 0 {
-            self.feed(st, samples);
+            if padded.len() >= self.groups * LANES {
+                // Whole groups (the padding lanes 0): one fixed-size write per copy and group.
+                let ring = self.first;
+                let p = st.fir_pos[0];
+                let half = ring.len * LANES;
+                for (g, x) in padded.chunks_exact(LANES).take(self.groups).enumerate() {
+                    let x: &[f64; LANES] = x.try_into().expect("chunks of LANES");
+                    let i = ring.start + g * ring.group_size() + p * LANES;
+                    let r = &mut st.fir_ring[i..i + half + LANES];
+                    r[..LANES].copy_from_slice(x);
+                    r[half..].copy_from_slice(x);
+                }
+                st.fir_pos[0] = if p + 1 == ring.len { 0 } else { p + 1 };
+            } else {
+                self.write_first(&mut st.fir_ring, &mut st.fir_pos[0], |c| samples[c]);
+            }
+            self.cascade(st);
             return;
         }
         let p = st.box_pos;
-        for (c, &x) in samples[..self.channels].iter().enumerate() {
+        for (c, &x) in samples.iter().enumerate() {
             let i = 2 * b * c + p;
             st.box_ring[i] = x;
             st.box_ring[i + b] = x;
@@ -337,77 +425,77 @@ impl Decimator {
         st.phase += 1;
         if st.phase == self.design.block {
             st.phase = 0;
-            let (ring, q, r) = (self.rings[0], st.box_pos, st.fir_pos[0]);
+            let q = st.box_pos;
             let kernel = &self.design.box_kernel;
-            let (f, start) = (ring.len, ring.start);
-            let fir = &mut st.fir_ring[start..start + 2 * f * self.channels];
-            for (boxed, fir) in st
-                .box_ring
-                .chunks_exact(2 * b)
-                .zip(fir.chunks_exact_mut(2 * f))
-            {
-                let y = dot(kernel, &boxed[q..q + b]);
-                fir[r] = y;
-                fir[r + f] = y;
-            }
-            st.fir_pos[0] = if r + 1 == f { 0 } else { r + 1 };
+            let boxed = &st.box_ring;
+            self.write_first(&mut st.fir_ring, &mut st.fir_pos[0], |c| {
+                dot(kernel, &boxed[2 * b * c + q..2 * b * c + q + b])
+            });
             self.cascade(st);
         }
     }
 
-    /// The first stage's inputs (one per channel).
-    #[inline]
-    fn feed(&self, st: &mut DecimatorState, samples: &[f64]) {
-        let ring = self.rings[0];
-        let (f, p) = (ring.len, st.fir_pos[0]);
-        // Indexed rather than through `chunks_exact_mut`, whose count is an integer division
-        // on every substep.
-        for (c, &x) in samples[..self.channels].iter().enumerate() {
-            let i = ring.start + 2 * f * c + p;
-            st.fir_ring[i] = x;
-            st.fir_ring[i + f] = x;
-        }
-        st.fir_pos[0] = if p + 1 == f { 0 } else { p + 1 };
-        if self.rings.len() > 1 {
-            self.cascade(st);
-        }
-    }
-
-    /// After the first stage took an input: each stage before the last that has taken its
-    /// `factor` of inputs is evaluated per channel into the next stage's rings.
+    /// After the first stage took an input: counts it, and where the first stage has taken its
+    /// `factor` of inputs, runs the stages due (`evaluate`). The count alone is inline (it is
+    /// all that most substeps do); the evaluation, a few times a step, is not, so its setup
+    /// stays out of the substeps' path.
+    #[inline(always)]
     fn cascade(&self, st: &mut DecimatorState) {
+        if self.first_factor == 0 {
+            return;
+        }
+        let phase = &mut st.fir_phase[0];
+        *phase += 1;
+        if *phase == self.first_factor {
+            *phase = 0;
+            self.evaluate(st);
+        }
+    }
+
+    /// Stage 0 has taken its `factor` of inputs: it is evaluated, a group of channels at a
+    /// time, into stage 1's rings; and so on down the chain while a stage completes its count.
+    #[inline(never)]
+    fn evaluate(&self, st: &mut DecimatorState) {
         let stages = &self.design.stages;
         for j in 0..stages.len() - 1 {
-            st.fir_phase[j] += 1;
-            if st.fir_phase[j] < stages[j].factor {
-                return;
+            if j > 0 {
+                st.fir_phase[j] += 1;
+                if st.fir_phase[j] < stages[j].factor {
+                    return;
+                }
+                st.fir_phase[j] = 0;
             }
-            st.fir_phase[j] = 0;
             let (from, to) = (self.rings[j], self.rings[j + 1]);
             let (p, q) = (st.fir_pos[j], st.fir_pos[j + 1]);
             let taps = &stages[j].taps;
             // Stage j + 1's rings follow stage j's.
             let (src, dst) = st.fir_ring.split_at_mut(to.start);
-            for c in 0..self.channels {
-                let i = from.start + 2 * from.len * c + p;
-                let y = dot_symmetric(taps, &src[i..i + from.len]);
-                let o = 2 * to.len * c + q;
-                dst[o] = y;
-                dst[o + to.len] = y;
+            for g in 0..self.groups {
+                let i = from.start + g * from.group_size() + p * LANES;
+                let y = dot_symmetric_lanes(taps, &src[i..i + from.len * LANES]);
+                let o = g * to.group_size() + q * LANES;
+                dst[o..o + LANES].copy_from_slice(&y);
+                dst[o + to.len * LANES..o + (to.len + 1) * LANES].copy_from_slice(&y);
             }
             st.fir_pos[j + 1] = if q + 1 == to.len { 0 } else { q + 1 };
         }
     }
 
-    /// The filtered value of channel `c` at the last communication point.
-    pub fn output(&self, st: &DecimatorState, c: usize) -> f64 {
+    /// The filtered values of the channels of group `g` (channels g LANES .. g LANES + LANES)
+    /// at the last communication point.
+    pub fn output_group(&self, st: &DecimatorState, g: usize) -> [f64; LANES] {
         let last = self.rings.len() - 1;
         let (ring, p) = (self.rings[last], st.fir_pos[last]);
-        let i = ring.start + 2 * ring.len * c + p;
-        dot_symmetric(
+        let i = ring.start + g * ring.group_size() + p * LANES;
+        dot_symmetric_lanes(
             &self.design.stages[last].taps,
-            &st.fir_ring[i..i + ring.len],
+            &st.fir_ring[i..i + ring.len * LANES],
         )
+    }
+
+    /// The filtered value of channel `c` at the last communication point.
+    pub fn output(&self, st: &DecimatorState, c: usize) -> f64 {
+        self.output_group(st, c / LANES)[c % LANES]
     }
 }
 
@@ -457,8 +545,8 @@ mod tests {
         }
     }
 
-    /// The folded product of every stage's taps gives the plain one's value to rounding, and
-    /// the taps are symmetric to the last bit (which the fold assumes).
+    /// The folded product of every stage's taps gives the plain one's value to rounding on each
+    /// lane, and the taps are symmetric to the last bit (which the fold assumes).
     #[test]
     fn the_folded_dot_product_equals_the_plain_one() {
         for n in [1, 15, 17, 30, 1100] {
@@ -468,15 +556,56 @@ mod tests {
                     taps.iter().eq(taps.iter().rev()),
                     "n = {n}: taps not symmetric"
                 );
-                let x: Vec<f64> = (0..taps.len())
-                    .map(|i| 1.0 + (0.37 * i as f64).sin() + 1e-3 * i as f64)
+                let x = |i: usize, c: usize| {
+                    1.0 + (0.37 * i as f64 + c as f64).sin() + 1e-3 * (i * (c + 1)) as f64
+                };
+                let lanes: Vec<f64> = (0..taps.len())
+                    .flat_map(|i| (0..LANES).map(move |c| x(i, c)))
                     .collect();
-                let (plain, folded) = (dot(&taps, &x), dot_symmetric(&taps, &x));
-                assert!(
-                    (plain - folded).abs() <= 1e-14 * plain.abs(),
-                    "n = {n}: {plain} against {folded}"
-                );
+                let folded = dot_symmetric_lanes(&taps, &lanes);
+                for (c, folded) in folded.iter().enumerate() {
+                    let one: Vec<f64> = (0..taps.len()).map(|i| x(i, c)).collect();
+                    let plain = dot(&taps, &one);
+                    assert!(
+                        (plain - folded).abs() <= 1e-14 * plain.abs(),
+                        "n = {n}, lane {c}: {plain} against {folded}"
+                    );
+                }
             }
+        }
+    }
+
+    /// A push of whole groups (padded with zeros) and one of the channels alone write the same
+    /// history; each channel of a group is filtered as it would be alone.
+    #[test]
+    fn grouped_channels_filter_as_single_ones() {
+        let design = Design::for_substeps(15).unwrap();
+        let (five, one) = (
+            Decimator::new(design.clone(), 5),
+            Decimator::new(design.clone(), 1),
+        );
+        let (mut a, mut b) = (DecimatorState::default(), DecimatorState::default());
+        let mut alone: Vec<DecimatorState> = vec![DecimatorState::default(); 5];
+        five.start(&mut a, &[0.0; 5]);
+        five.start(&mut b, &[0.0; 5]);
+        for st in &mut alone {
+            one.start(st, &[0.0]);
+        }
+        for k in 0..40 * design.substeps {
+            let x: Vec<f64> = (0..5)
+                .map(|c| (0.01 * (k * (c + 1)) as f64).sin())
+                .collect();
+            let mut padded = x.clone();
+            padded.resize(2 * LANES, 0.0);
+            five.push(&mut a, &padded);
+            five.push(&mut b, &x);
+            for (st, x) in alone.iter_mut().zip(&x) {
+                one.push(st, &[*x]);
+            }
+        }
+        assert_eq!(a, b);
+        for (c, st) in alone.iter().enumerate() {
+            assert_eq!(five.output(&a, c).to_bits(), one.output(st, 0).to_bits());
         }
     }
 
@@ -484,18 +613,21 @@ mod tests {
     /// exactly, for single-stage, multistage and pre-integrated designs.
     #[test]
     fn undo_restores_the_history_exactly() {
-        for n in [15, 17, 30, 1024, 1100] {
-            let dec = Decimator::new(Design::for_substeps(n).unwrap(), 2);
+        for (n, channels) in [(15, 2), (15, 5), (17, 2), (30, 4), (1024, 2), (1100, 5)] {
+            let dec = Decimator::new(Design::for_substeps(n).unwrap(), channels);
             let mut st = DecimatorState::default();
-            dec.start(&mut st, &[1.0, -2.0]);
+            let held: Vec<f64> = (0..channels).map(|c| 1.0 - c as f64).collect();
+            dec.start(&mut st, &held);
             for k in 0..3 * dec.design.substeps {
-                dec.push(&mut st, &[k as f64, (2 * k) as f64]);
+                let x: Vec<f64> = (0..channels).map(|c| ((c + 1) * k) as f64).collect();
+                dec.push(&mut st, &x);
             }
             let before = st.clone();
             let mut undo = Undo::default();
             dec.save(&st, &mut undo);
             for k in 0..dec.design.substeps {
-                dec.push(&mut st, &[k as f64 * 0.5, (k + 1) as f64 * 0.5]);
+                let x: Vec<f64> = (0..channels).map(|c| (k + c) as f64 * 0.5).collect();
+                dec.push(&mut st, &x);
             }
             assert_ne!(st, before);
             assert!(dec.check(&st).is_ok());

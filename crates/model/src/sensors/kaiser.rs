@@ -58,9 +58,40 @@ pub fn amplitude(taps: &[f64], f: f64) -> f64 {
         .sum()
 }
 
+/// The amplitude of symmetric taps of odd length at `points` + 1 frequencies k / (2 points),
+/// k = 0 ..= points, cycles per sample: A(w) = t_c + 2 sum_k t_{c+k} cos(k w) by Clenshaw's
+/// recurrence (one cosine per frequency, not per tap).
+pub fn amplitude_grid(taps: &[f64], points: usize) -> Vec<f64> {
+    let c = taps.len() / 2;
+    (0..=points)
+        .map(|k| {
+            let w = PI * k as f64 / points as f64;
+            let x2 = 2.0 * w.cos();
+            // A = sum_k a_k cos(k w), a_0 = t_c, a_k = 2 t_{c+k}: b_k = a_k + x2 b_{k+1} - b_{k+2}
+            // from k = M down to 1, then A = a_0 + b_1 cos w - b_2.
+            let (mut b1, mut b2) = (0.0, 0.0);
+            for t in taps[c + 1..].iter().rev() {
+                let b0 = 2.0 * t + x2 * b1 - b2;
+                b2 = b1;
+                b1 = b0;
+            }
+            taps[c] + 0.5 * x2 * b1 - b2
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_grid_amplitude_is_the_cosine_sum() {
+        let taps = [0.1, -0.2, 0.35, 0.5, 0.35, -0.2, 0.1];
+        for (k, a) in amplitude_grid(&taps, 40).iter().enumerate() {
+            let f = 0.5 * k as f64 / 40.0;
+            assert!((a - amplitude(&taps, f)).abs() < 1e-14, "k = {k}");
+        }
+    }
 
     #[test]
     fn taps_are_symmetric_with_unit_dc_gain() {

@@ -3,7 +3,6 @@
 //! a housing sensor on each stage's ring, and tachometer angles.
 //!
 //! - `kaiser`: the Kaiser-window FIR design (window method) and its amplitude response;
-//! - `equiripple`: the optimal (Parks-McClellan) FIR design and its check on a dense grid;
 //! - `antialias`: the filter for one communication step (its specification, the multistage
 //!   chain, the box pre-integration of long steps, the group delay);
 //! - `decimator`: the ring buffers of substep samples and the one FIR evaluation per
@@ -19,7 +18,6 @@
 pub mod antialias;
 pub mod bank;
 pub mod decimator;
-pub mod equiripple;
 pub mod housing;
 pub mod kaiser;
 pub mod tachometer;
