@@ -7,7 +7,7 @@ use super::model::{FmuModel, Notice, ResourceDir};
 use super::number::Num;
 use super::state_bytes;
 use super::types::fmi2Status;
-use super::variables::{Causality, Kind, Value, Values, Variability, Variable};
+use super::variables::{Causality, Kind, Value, Values, Variability, Variable, VariableIndex};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 
@@ -198,6 +198,8 @@ pub struct Instance<M: FmuModel> {
     previous_outputs: Vec<Value>,
     /// An input changed since the outputs were computed (direct feedthrough on the next get).
     inputs_changed: bool,
+    /// Where each value reference sits in `M::VARIABLES`.
+    index: VariableIndex,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -210,6 +212,7 @@ impl<M: FmuModel> Instance<M> {
             strings: Vec::new(),
             previous_outputs: Vec::new(),
             inputs_changed: false,
+            index: VariableIndex::new(M::VARIABLES),
         }
     }
 
@@ -363,8 +366,10 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    fn variable(vr: u32) -> Outcome<(usize, &'static Variable)> {
-        let i = Values::index(M::VARIABLES, vr)
+    fn variable(&self, vr: u32) -> Outcome<(usize, &'static Variable)> {
+        let i = self
+            .index
+            .position(vr)
             .ok_or_else(|| Fail::error(format!("unknown value reference {vr}")))?;
         Ok((i, &M::VARIABLES[i]))
     }
@@ -381,9 +386,9 @@ impl<M: FmuModel> Instance<M> {
 
     /// Checks that every value reference exists and has this type; returns nothing so that
     /// the hot path (inputs and outputs every step) does not allocate.
-    fn resolve(vrs: &[u32], kind: Kind) -> Outcome {
+    fn resolve(&self, vrs: &[u32], kind: Kind) -> Outcome {
         for &vr in vrs {
-            let (_, v) = Self::variable(vr)?;
+            let (_, v) = self.variable(vr)?;
             Self::check_kind(v, vr, kind)?;
         }
         Ok(())
@@ -403,10 +408,10 @@ impl<M: FmuModel> Instance<M> {
         kind: Kind,
         mut write: impl FnMut(usize, &Value),
     ) -> Outcome {
-        Self::resolve(vrs, kind)?;
+        self.resolve(vrs, kind)?;
         let calculated = vrs
             .iter()
-            .filter_map(|&vr| Values::index(M::VARIABLES, vr))
+            .filter_map(|&vr| self.index.position(vr))
             .map(|i| &M::VARIABLES[i])
             .find(|v| Self::calculated(v));
         if let Some(v) = calculated {
@@ -426,7 +431,7 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         for (k, &vr) in vrs.iter().enumerate() {
-            let i = Values::index(M::VARIABLES, vr).expect("resolved");
+            let i = self.index.position(vr).expect("resolved");
             write(k, &self.state.values.values[i]);
         }
         Ok(())
@@ -520,9 +525,9 @@ impl<M: FmuModel> Instance<M> {
     /// parameters reach the model at once (so a bad combination is refused here, not later).
     /// `value_at(k)` is the value for `vrs[k]`.
     pub fn set(&mut self, vrs: &[u32], kind: Kind, value_at: impl Fn(usize) -> Value) -> Outcome {
-        Self::resolve(vrs, kind)?;
+        self.resolve(vrs, kind)?;
         for (k, &vr) in vrs.iter().enumerate() {
-            let (_, v) = Self::variable(vr)?;
+            let (_, v) = self.variable(vr)?;
             self.check_settable(v)?;
             Self::check_value(v, &value_at(k))?;
         }
@@ -530,13 +535,13 @@ impl<M: FmuModel> Instance<M> {
         // refuse it): taken before anything is stored, so a refusal puts back the inputs of the
         // same call too (issue 14, finding 10).
         let parameter_changes = vrs.iter().enumerate().any(|(k, &vr)| {
-            Self::variable(vr).is_ok_and(|(i, v)| {
+            self.variable(vr).is_ok_and(|(i, v)| {
                 v.causality == Causality::Parameter && self.state.values.values[i] != value_at(k)
             })
         });
         let before = parameter_changes.then(|| self.state.values.clone());
         for (k, &vr) in vrs.iter().enumerate() {
-            let (i, v) = Self::variable(vr)?;
+            let (i, v) = self.variable(vr)?;
             let value = value_at(k);
             if v.causality == Causality::Input && self.state.values.values[i] != value {
                 self.inputs_changed = true;

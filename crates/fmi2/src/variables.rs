@@ -54,6 +54,62 @@ pub struct Variable {
     pub description: &'static str,
 }
 
+/// Value reference -> table position, built once per instance so that fmi2Get*/fmi2Set* find each
+/// value reference in O(1) instead of searching the table (a study step reads every output
+/// through one fmi2GetReal: a linear search per value reference cost about a tenth of the step,
+/// docs/performance.md). Dense when the value references are small numbers, as in every
+/// model description here; a sorted list searched by bisection otherwise.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum VariableIndex {
+    /// `position[vr]`, `u32::MAX` where no variable has that value reference.
+    Dense(Vec<u32>),
+    /// (value reference, position), sorted by value reference.
+    Sorted(Vec<(u32, u32)>),
+}
+
+/// Largest value reference for which the index is a dense array (256 KiB of u32 at most).
+const DENSE_LIMIT: u32 = 1 << 16;
+
+impl VariableIndex {
+    /// The index of `table` (the first variable wins where two share a value reference, as
+    /// `Values::index` does).
+    pub fn new(table: &[Variable]) -> VariableIndex {
+        let max = table.iter().map(|v| v.value_reference).max().unwrap_or(0);
+        if max < DENSE_LIMIT {
+            let mut position = vec![u32::MAX; max as usize + 1];
+            for (i, v) in table.iter().enumerate().rev() {
+                position[v.value_reference as usize] = i as u32;
+            }
+            VariableIndex::Dense(position)
+        } else {
+            let mut sorted: Vec<(u32, u32)> = table
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (v.value_reference, i as u32))
+                .collect();
+            // Stable: equal value references keep table order, so the first comes first.
+            sorted.sort_by_key(|&(vr, _)| vr);
+            sorted.dedup_by_key(|&mut (vr, _)| vr);
+            VariableIndex::Sorted(sorted)
+        }
+    }
+
+    /// Position of `vr` in the table the index was built from.
+    #[inline]
+    pub fn position(&self, vr: u32) -> Option<usize> {
+        match self {
+            VariableIndex::Dense(position) => position
+                .get(vr as usize)
+                .filter(|&&i| i != u32::MAX)
+                .map(|&i| i as usize),
+            VariableIndex::Sorted(sorted) => sorted
+                .binary_search_by_key(&vr, |&(r, _)| r)
+                .ok()
+                .map(|k| sorted[k].1 as usize),
+        }
+    }
+}
+
 /// The current value of one variable.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Value {
@@ -223,5 +279,35 @@ mod tests {
         assert_eq!(v.real_at(B), 2.5);
         v.set_real_at(B, -1.0);
         assert_eq!(v.real(TABLE, 3), -1.0);
+    }
+
+    /// The index finds what the table search finds, for known, unknown and repeated value
+    /// references, dense or (with a value reference beyond the dense limit) sorted.
+    #[test]
+    fn the_index_finds_what_the_search_finds() {
+        let with = |vrs: &[u32]| -> Vec<Variable> {
+            vrs.iter()
+                .map(|&vr| Variable {
+                    value_reference: vr,
+                    ..TABLE[0]
+                })
+                .collect()
+        };
+        let dense = with(&[7, 3, 9, 3, 0]);
+        let sorted = with(&[7, 3, DENSE_LIMIT + 5, 3, 0, u32::MAX]);
+        assert!(matches!(
+            VariableIndex::new(&dense),
+            VariableIndex::Dense(_)
+        ));
+        assert!(matches!(
+            VariableIndex::new(&sorted),
+            VariableIndex::Sorted(_)
+        ));
+        for table in [&dense, &sorted, &TABLE.to_vec(), &Vec::new()] {
+            let index = VariableIndex::new(table);
+            for vr in [0, 1, 3, 7, 8, 9, 10, DENSE_LIMIT + 5, DENSE_LIMIT, u32::MAX] {
+                assert_eq!(index.position(vr), Values::index(table, vr), "vr {vr}");
+            }
+        }
     }
 }
