@@ -194,8 +194,14 @@ pub struct Instance<M: FmuModel> {
     model: Option<M>,
     /// fmi2GetString's results, valid until the next fmi2GetString on this instance.
     strings: Vec<CString>,
-    /// The outputs before the current step, to put back if the step produced NaN or Inf.
+    /// The calculated values (`calculated`) before the current step, to put back if the step
+    /// failed or produced NaN or Inf.
     previous_outputs: Vec<Value>,
+    /// Table positions of the calculated variables (outputs, locals, calculated parameters):
+    /// what a step writes, so what is saved before it and checked after it. Only these, not the
+    /// whole table: the copy of every value and the scan cost about 1 400 instructions a step of
+    /// the gearbox (callgrind, docs/performance.md).
+    calculated: Vec<usize>,
     /// An input changed since the outputs were computed (direct feedthrough on the next get).
     inputs_changed: bool,
     /// Where each value reference sits in `M::VARIABLES`.
@@ -211,6 +217,9 @@ impl<M: FmuModel> Instance<M> {
             model: None,
             strings: Vec::new(),
             previous_outputs: Vec::new(),
+            calculated: (0..M::VARIABLES.len())
+                .filter(|&i| Self::calculated(&M::VARIABLES[i]))
+                .collect(),
             inputs_changed: false,
             index: VariableIndex::new(M::VARIABLES),
         }
@@ -274,7 +283,7 @@ impl<M: FmuModel> Instance<M> {
         let initialized = model.initialize(&mut self.state.values, self.state.start_time);
         self.log_notices();
         initialized.map_err(Fail::error)?;
-        self.check_outputs_finite("the initial outputs")?;
+        self.check_outputs_finite(|| "the initial outputs".to_owned())?;
         self.state.needs_init = false;
         Ok(())
     }
@@ -292,18 +301,42 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    fn check_outputs_finite(&self, when: &str) -> Outcome {
-        for (v, x) in M::VARIABLES.iter().zip(&self.state.values.values) {
-            if let Value::Real(x) = x {
+    /// Refuses NaN or Inf in a calculated value; `when` names the moment (built only on a
+    /// refusal: the check runs after every step).
+    fn check_outputs_finite(&self, when: impl Fn() -> String) -> Outcome {
+        for &i in &self.calculated {
+            if let Value::Real(x) = &self.state.values.values[i] {
                 if !x.is_finite() {
                     return Err(Fail::error(format!(
-                        "{when}: {} = {x} at t = {} s; the integration diverged",
-                        v.name, self.state.time
+                        "{}: {} = {x} at t = {} s; the integration diverged",
+                        when(),
+                        M::VARIABLES[i].name,
+                        self.state.time
                     )));
                 }
             }
         }
         Ok(())
+    }
+
+    /// Keeps the calculated values before a step (`previous_outputs`).
+    fn save_outputs(&mut self) {
+        let values = &self.state.values.values;
+        if self.previous_outputs.len() != self.calculated.len() {
+            self.previous_outputs = self.calculated.iter().map(|&i| values[i].clone()).collect();
+        } else {
+            for (p, &i) in self.previous_outputs.iter_mut().zip(&self.calculated) {
+                p.clone_from(&values[i]);
+            }
+        }
+    }
+
+    /// Puts back the calculated values `save_outputs` kept.
+    fn restore_outputs(&mut self) {
+        let values = &mut self.state.values.values;
+        for (p, &i) in self.previous_outputs.iter().zip(&self.calculated) {
+            values[i].clone_from(p);
+        }
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Outcome {
@@ -592,18 +625,19 @@ impl<M: FmuModel> Instance<M> {
         // A step the model cannot take in bounded time is refused before anything changes, so
         // the instance stays usable (issue 14, finding 11).
         model.check_step(h).map_err(Fail::error)?;
-        self.previous_outputs.clone_from(&self.state.values.values);
+        self.save_outputs();
         // Step from the master's clock (within the tolerance above) by exactly its h.
+        let model = self.model.as_mut().expect("built in step mode");
         let stepped = model.do_step(&mut self.state.values, t, h);
         self.log_notices();
         if let Err(e) = stepped {
-            self.state.values.values.clone_from(&self.previous_outputs);
+            self.restore_outputs();
             self.state.mode = Mode::Error;
             return Err(Fail::error(e));
         }
         let end = t + h;
-        if let Err(fail) = self.check_outputs_finite(&format!("the step to {end} s")) {
-            self.state.values.values.clone_from(&self.previous_outputs);
+        if let Err(fail) = self.check_outputs_finite(|| format!("the step to {end} s")) {
+            self.restore_outputs();
             self.state.mode = Mode::Error;
             return Err(fail);
         }
