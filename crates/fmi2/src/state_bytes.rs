@@ -146,4 +146,21 @@ mod tests {
             Err(StateBytesError::TrailingBytes { extra: 1 })
         );
     }
+
+    /// A state of the previous format (4: the single-stage filter's rings), checksum and all
+    /// valid, is refused by its version, with both versions in the message.
+    #[test]
+    fn a_state_of_the_previous_format_is_refused_by_its_version() {
+        let mut old = wrap("{g}", b"payload");
+        old[8..12].copy_from_slice(&4u32.to_le_bytes());
+        let covered = old.len() - 8;
+        let sum = fnv1a(&old[..covered]);
+        old[covered..].copy_from_slice(&sum.to_le_bytes());
+        let err = unwrap("{g}", &old).unwrap_err();
+        assert_eq!(err, StateBytesError::Version { found: 4 });
+        assert_eq!(
+            err.to_string(),
+            "serialized FMU state has format version 4, this FMU reads version 5"
+        );
+    }
 }

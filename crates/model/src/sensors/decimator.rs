@@ -457,17 +457,17 @@ impl Decimator {
     #[inline(never)]
     fn evaluate(&self, st: &mut DecimatorState) {
         let stages = &self.design.stages;
-        for j in 0..stages.len() - 1 {
+        for (j, stage) in stages[..stages.len() - 1].iter().enumerate() {
             if j > 0 {
                 st.fir_phase[j] += 1;
-                if st.fir_phase[j] < stages[j].factor {
+                if st.fir_phase[j] < stage.factor {
                     return;
                 }
                 st.fir_phase[j] = 0;
             }
             let (from, to) = (self.rings[j], self.rings[j + 1]);
             let (p, q) = (st.fir_pos[j], st.fir_pos[j + 1]);
-            let taps = &stages[j].taps;
+            let taps = &stage.taps;
             // Stage j + 1's rings follow stage j's.
             let (src, dst) = st.fir_ring.split_at_mut(to.start);
             for g in 0..self.groups {
