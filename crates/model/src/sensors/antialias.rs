@@ -62,14 +62,14 @@ const MAX_TRIES: usize = 16;
 /// Longest stage checked on a dense grid (`stage_taps`: 8 L points of L / 2 products each, about
 /// 30 ms at this length).
 const GRID_CHECK_TAPS: usize = 2048;
-/// Most FIR stages (three already bring every n up to 1024 that factors to within a few per
-/// cent of the fewest multiplies of any factorisation; docs/sensors.md).
+/// Most FIR stages (a bound on the search of factorisations; more were not tried).
 pub const MAX_STAGES: usize = 3;
-/// Cost model of the factorisation: the fixed cost of one stage evaluation per channel and of
-/// one ring write, in multiply-adds of the folded dot product (callgrind of `Decimator`: about
-/// 2.2 instructions per folded tap, 30 per evaluation, 4 per write).
-const EVALUATION_COST: f64 = 14.0;
-const WRITE_COST: f64 = 2.0;
+/// Cost model of the factorisation, in folded taps of a stage evaluation (callgrind of the
+/// default gearbox, 0.1 s: `dot_symmetric_lanes` takes 27 instructions per pair of folded taps
+/// for a group of four channels and about 70 a call besides, about 5 folded taps' worth; a ring
+/// write and its count in the substeps' path about 10, under one).
+const EVALUATION_COST: f64 = 5.0;
+const WRITE_COST: f64 = 1.0;
 /// Substeps per communication step up to which the chain runs at the substep rate.
 pub const DIRECT_SUBSTEPS: usize = 1024;
 /// Intermediate samples per communication step aimed at beyond `DIRECT_SUBSTEPS`.
