@@ -19,11 +19,14 @@
 //! chain is one stage at the substep rate.
 //!
 //! Each stage is a Kaiser-window design (`kaiser`): its length from Kaiser's rule for 80 dB plus
-//! `MARGIN_DB`, checked at its stopband edge (where the window method's error peaks) and
-//! lengthened while it misses. The window's passband error equals its stopband error (1e-4:
-//! 0.002 dB of ripple per stage), so the stages' ripples sum far under 0.1 dB; its gain is
-//! nowhere above the passband's, so the chain's attenuation at any frequency from 0.5 / h is at
-//! least the one stage's whose stopband holds it, less the others' passband gain (1e-4).
+//! `MARGIN_DB`, checked on a dense grid (`stage_taps`: its stopband, and no gain anywhere above
+//! its passband's peak) and lengthened while it misses. The window's passband error equals its
+//! stopband error (1e-4: about 0.002 dB of ripple per stage), so the stages' ripples sum far
+//! under 0.1 dB; and the chain's attenuation at any frequency from 0.5 / h is at least the one
+//! stage's whose stopband holds it, less the others' gain there (at most their passband peak,
+//! 1 + 1e-4). An optimal (Parks-McClellan) design would need a third fewer taps where the
+//! passband tolerance is this loose; the `pm-remez` crate was tried and not kept (its eigenvalue
+//! step did not return for n = 470: docs/sensors.md).
 //!
 //! The group delay is a whole number of communication steps (so a user shifts the filtered
 //! output by whole samples): stage j delays by (L_j - 1) / 2 of its input samples, the earlier
