@@ -29,11 +29,139 @@ pub struct Springs {
     /// when the deflection falls below -b (0 for other springs).
     pub backlash: Vec<f64>,
     pub rear_stiffness: Vec<f64>,
-    /// The same springs grouped by gradient length, for the stepping loop (built by `finish`).
+    /// The same springs grouped by gradient length (built by `finish`; the divergence check
+    /// reads them in this order).
     ground: Vec<Ground>,
     short: Vec<Row<3>>,
     long: Vec<Row<7>>,
     meshes: Vec<MeshRow>,
+    /// The linear springs as the stepping loop applies them (`finish`, `Lanes`).
+    lanes: Lanes,
+}
+
+/// The linear springs in the stepping loop's groups: where two consecutive springs act on
+/// adjacent coordinates (a body's x and y bearings; a planet's radial and tangential bearings,
+/// on its zeta and eta and both on the carrier's x and y), the two as the lanes of one row,
+/// which halves the loads, products and sums; the rest one by one. Each lane computes exactly
+/// what its spring's own row computes, and every coordinate receives its springs' forces in the
+/// order of the groups above (`finish` checks it), so the forces are bit-identical.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct Lanes {
+    ground_pairs: Vec<PairRow<0>>,
+    ground: Vec<Ground>,
+    pairs: Vec<PairRow<2>>,
+    two: Vec<Row<2>>,
+    short: Vec<Row<3>>,
+    long: Vec<Row<7>>,
+}
+
+impl Lanes {
+    /// For each coordinate, the springs that act on it in the order `add_forces` applies them.
+    fn order(&self) -> Vec<Vec<u8>> {
+        let mut order = vec![Vec::new(); CAPACITY];
+        for p in &self.ground_pairs {
+            p.record_order(&mut order);
+        }
+        for g in &self.ground {
+            order[usize::from(g.index)].push(g.spring);
+        }
+        for p in &self.pairs {
+            p.record_order(&mut order);
+        }
+        for r in &self.two {
+            r.record_order(&mut order);
+        }
+        for r in &self.short {
+            r.record_order(&mut order);
+        }
+        for r in &self.long {
+            r.record_order(&mut order);
+        }
+        order
+    }
+}
+
+/// Two linear springs, numbers `spring` and `spring + 1`, as the two lanes of one row: the
+/// first entry on the coordinates `first` and `first + 1` (lane by lane), then M entries on
+/// coordinates both share, with a coefficient per lane; their stiffness and damping per lane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PairRow<const M: usize> {
+    spring: u8,
+    first: u8,
+    grad0: [f64; 2],
+    index: [u8; M],
+    grad: [[f64; 2]; M],
+    k: [f64; 2],
+    c: [f64; 2],
+}
+
+impl<const M: usize> PairRow<M> {
+    /// Appends each lane's spring to the coordinates it acts on, in the order of `apply`.
+    fn record_order(&self, order: &mut [Vec<u8>]) {
+        let i0 = usize::from(self.first);
+        order[i0].push(self.spring);
+        order[i0 + 1].push(self.spring + 1);
+        for (&i, g) in self.index.iter().zip(&self.grad) {
+            for (lane, &g) in g.iter().enumerate() {
+                if g != 0.0 {
+                    order[usize::from(i)].push(self.spring + lane as u8);
+                }
+            }
+        }
+    }
+
+    /// The force of each lane's spring k d + c d' to `out`, their generalised forces added to
+    /// `force` (lane 0's before lane 1's on a shared coordinate, as the single rows do). A
+    /// ground pair (M = 0, unit coefficients) skips the products by 1, which are exact.
+    #[inline(always)]
+    fn apply(
+        &self,
+        q: &[f64; CAPACITY],
+        v: &[f64; CAPACITY],
+        force: &mut [f64; CAPACITY],
+        out: &mut [f64; CAPACITY],
+    ) {
+        // `first + 1` and `spring + 1` are inside the buffers (`finish` pairs only such
+        // springs); the bound lets the compiler drop the checks.
+        let i0 = usize::from(self.first).min(CAPACITY - 2);
+        let (mut d, mut dv) = if M == 0 {
+            ([q[i0], q[i0 + 1]], [v[i0], v[i0 + 1]])
+        } else {
+            let g = self.grad0;
+            (
+                [g[0] * q[i0], g[1] * q[i0 + 1]],
+                [g[0] * v[i0], g[1] * v[i0 + 1]],
+            )
+        };
+        for j in 0..M {
+            let i = usize::from(self.index[j]);
+            let (x, y) = (q[i], v[i]);
+            let g = self.grad[j];
+            d = [d[0] + g[0] * x, d[1] + g[1] * x];
+            dv = [dv[0] + g[0] * y, dv[1] + g[1] * y];
+        }
+        let f = [
+            self.k[0] * d[0] + self.c[0] * dv[0],
+            self.k[1] * d[1] + self.c[1] * dv[1],
+        ];
+        let s = usize::from(self.spring).min(CAPACITY - 2);
+        out[s] = f[0];
+        out[s + 1] = f[1];
+        if M == 0 {
+            force[i0] -= f[0];
+            force[i0 + 1] -= f[1];
+        } else {
+            let g = self.grad0;
+            force[i0] -= g[0] * f[0];
+            force[i0 + 1] -= g[1] * f[1];
+        }
+        for j in 0..M {
+            let i = usize::from(self.index[j]);
+            let g = self.grad[j];
+            force[i] -= g[0] * f[0];
+            force[i] -= g[1] * f[1];
+        }
+    }
 }
 
 /// A mesh in the stepping loop: its gradient row and its rear flanks (`mesh_lookup` applies
@@ -65,6 +193,16 @@ struct Row<const N: usize> {
 }
 
 impl<const N: usize> Row<N> {
+    /// Appends the spring to the coordinates it acts on, in the order of `apply` (a padding
+    /// entry, coefficient 0, included: it adds a zero there).
+    fn record_order(&self, order: &mut [Vec<u8>]) {
+        for (&i, &g) in self.index.iter().zip(&self.grad) {
+            if g != 0.0 {
+                order[usize::from(i)].push(self.spring);
+            }
+        }
+    }
+
     #[inline(always)]
     fn deflection(&self, q: &[f64; CAPACITY]) -> f64 {
         let mut d = self.grad[0] * q[usize::from(self.index[0])];
@@ -257,6 +395,144 @@ impl Springs {
                 self.long.push(row(s, idx, grad, self.c[s]));
             }
         }
+        self.lanes = self.paired();
+        if self.lanes.order() != self.order() {
+            // Pairing would change the order in which some coordinate sums its springs'
+            // forces (and so their rounding): the springs one by one, as grouped above.
+            self.lanes = Lanes {
+                ground: self.ground.clone(),
+                short: self.short.clone(),
+                long: self.long.clone(),
+                ..Lanes::default()
+            };
+        }
+    }
+
+    /// The linear springs in the stepping loop's groups (`Lanes`): consecutive ground springs
+    /// on adjacent coordinates, and consecutive 3-entry rows whose first entries sit on
+    /// adjacent coordinates and whose other two share theirs, as pairs.
+    fn paired(&self) -> Lanes {
+        let mut lanes = Lanes::default();
+        let adjacent = |a: u8, b: u8| usize::from(a) + 1 == usize::from(b);
+        let mut i = 0;
+        while i < self.ground.len() {
+            let g = self.ground[i];
+            match self.ground.get(i + 1) {
+                Some(h) if adjacent(g.spring, h.spring) && adjacent(g.index, h.index) => {
+                    lanes.ground_pairs.push(PairRow {
+                        spring: g.spring,
+                        first: g.index,
+                        grad0: [1.0, 1.0],
+                        index: [],
+                        grad: [],
+                        k: [self.k[usize::from(g.spring)], self.k[usize::from(h.spring)]],
+                        c: [g.c, h.c],
+                    });
+                    i += 2;
+                }
+                _ => {
+                    lanes.ground.push(g);
+                    i += 1;
+                }
+            }
+        }
+        let mut i = 0;
+        while i < self.short.len() {
+            let r = self.short[i];
+            match self.short.get(i + 1).and_then(|n| self.pair_of(&r, n)) {
+                Some(pair) => {
+                    lanes.pairs.push(pair);
+                    i += 2;
+                }
+                None => {
+                    let a = usize::from(r.spring);
+                    let (lo, hi) = (self.start[a], self.start[a + 1]);
+                    if hi - lo <= 2 {
+                        lanes
+                            .two
+                            .push(row(a, &self.index[lo..hi], &self.grad[lo..hi], r.c));
+                    } else {
+                        lanes.short.push(r);
+                    }
+                    i += 1;
+                }
+            }
+        }
+        lanes.long = self.long.clone();
+        lanes
+    }
+
+    /// The springs of the rows `a` and `b` as one pair, where they can be: consecutive springs
+    /// whose first entries sit on adjacent coordinates and whose other entries, taken in each
+    /// row's order, fall on at most two coordinates together. A lane without an entry on one
+    /// of them gets the coefficient 0 there (its product adds an exact zero: a planet at
+    /// angle 0, whose radial bearing has no entry on the carrier's y, pairs too).
+    fn pair_of(&self, a: &Row<3>, b: &Row<3>) -> Option<PairRow<2>> {
+        let (sa, sb) = (usize::from(a.spring), usize::from(b.spring));
+        let first = usize::from(a.index[0]);
+        if sb != sa + 1 || usize::from(b.index[0]) != first + 1 {
+            return None;
+        }
+        // Each row's entries past the first, as (coordinate, coefficient), padding left out.
+        let rest = |s: usize| {
+            let (lo, hi) = (self.start[s] + 1, self.start[s + 1]);
+            self.index[lo..hi]
+                .iter()
+                .map(|&i| byte(i))
+                .zip(self.grad[lo..hi].iter().copied())
+                .collect::<Vec<_>>()
+        };
+        let (ra, rb) = (rest(sa), rest(sb));
+        let mut shared: Vec<u8> = ra.iter().map(|e| e.0).collect();
+        for e in &rb {
+            if !shared.contains(&e.0) {
+                shared.push(e.0);
+            }
+        }
+        // Each lane must meet its entries in its own row's order (the sums' order).
+        let in_order = |r: &[(u8, f64)]| {
+            let at: Vec<usize> = r
+                .iter()
+                .filter_map(|e| shared.iter().position(|&c| c == e.0))
+                .collect();
+            at.windows(2).all(|w| w[0] < w[1])
+        };
+        if shared.len() > 2 || shared.is_empty() || !in_order(&ra) || !in_order(&rb) {
+            return None;
+        }
+        let mut index = [shared[0]; 2];
+        let mut grad = [[0.0; 2]; 2];
+        for (j, &c) in shared.iter().enumerate() {
+            index[j] = c;
+            for (lane, r) in [&ra, &rb].into_iter().enumerate() {
+                grad[j][lane] = r.iter().find(|e| e.0 == c).map_or(0.0, |e| e.1);
+            }
+        }
+        Some(PairRow {
+            spring: a.spring,
+            first: a.index[0],
+            grad0: [a.grad[0], b.grad[0]],
+            index,
+            grad,
+            k: [self.k[sa], self.k[sb]],
+            c: [a.c, b.c],
+        })
+    }
+
+    /// For each coordinate, the linear springs that act on it in the order `add_forces` of
+    /// the groups `ground`, `short`, `long` applies them.
+    fn order(&self) -> Vec<Vec<u8>> {
+        let mut order = vec![Vec::new(); CAPACITY];
+        for g in &self.ground {
+            order[usize::from(g.index)].push(g.spring);
+        }
+        for r in &self.short {
+            r.record_order(&mut order);
+        }
+        for r in &self.long {
+            r.record_order(&mut order);
+        }
+        order
     }
 
     pub fn len(&self) -> usize {
@@ -295,16 +571,26 @@ impl Springs {
         force: &mut [f64; CAPACITY],
         spring_force: &mut [f64; CAPACITY],
     ) {
-        for g in &self.ground {
+        let lanes = &self.lanes;
+        for p in &lanes.ground_pairs {
+            p.apply(q, v, force, spring_force);
+        }
+        for g in &lanes.ground {
             let (i, s) = (usize::from(g.index), usize::from(g.spring));
             let f = k[s] * q[i] + g.c * v[i];
             spring_force[s] = f;
             force[i] -= f;
         }
-        for r in &self.short {
+        for p in &lanes.pairs {
+            p.apply(q, v, force, spring_force);
+        }
+        for r in &lanes.two {
             r.apply(k, q, v, force, spring_force);
         }
-        for r in &self.long {
+        for r in &lanes.short {
+            r.apply(k, q, v, force, spring_force);
+        }
+        for r in &lanes.long {
             r.apply(k, q, v, force, spring_force);
         }
     }
