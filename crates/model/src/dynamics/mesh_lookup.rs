@@ -48,12 +48,48 @@ struct LookupGroup {
     end: usize,
 }
 
+/// A planet's sun mesh and ring mesh as the two lanes of one row (lane 0 the sun mesh, lane 1
+/// the ring mesh): their gradients have the same shape, (x, y, theta) of the sun or the ring,
+/// the carrier's theta, the planet's (zeta, eta, theta), so both deflections and both rates are
+/// one two-lane sum each, about half the loads, products and sums of the meshes one by one.
+/// Each lane sums its mesh's terms in its row's order (an entry its row lacks has the
+/// coefficient 0 and adds an exact zero), so the deflections are bit-identical.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PlanetMeshes {
+    /// First coordinate (x) of the sun's and of the ring's (x, y, theta).
+    central: [u8; 2],
+    carrier: u8,
+    /// The planet's zeta (then eta, theta).
+    planet: u8,
+    /// Per entry (central x, y, theta; carrier theta; zeta, eta, theta) the two meshes'
+    /// coefficients.
+    grad: [[f64; 2]; 7],
+    /// The same by coordinate pair, for the generalised forces: the sun mesh's (x, y), the
+    /// ring mesh's (x, y), and each mesh's (zeta, eta).
+    sun_xy: [f64; 2],
+    ring_xy: [f64; 2],
+    planet_xy: [[f64; 2]; 2],
+}
+
+/// Most planets the runs hold together (`lanes`: four values each).
+const MAX_PLANETS: usize = CAPACITY / 4;
+
+/// What the stepping loop runs, in the order of the groups: a group mesh by mesh, or a stage's
+/// sun-mesh group `sun` and ring-mesh group `sun + 1` planet by planet (`planets[first..]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Run {
+    Group(usize),
+    Planets { sun: usize, first: usize },
+}
+
 /// All mesh curves of a model. Meshes with the same curve (the planets of a stage, whose
 /// phases are in their offsets) share one copy, which keeps the tables in cache.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MeshLookup {
     groups: Vec<LookupGroup>,
     items: Vec<LookupMesh>,
+    runs: Vec<Run>,
+    planets: Vec<PlanetMeshes>,
     /// Per sample: the pairs there, then their change to the next sample (so that the
     /// interpolation reads one record and needs no subtraction).
     samples: Vec<[Slots; 2]>,
@@ -151,7 +187,154 @@ impl MeshLookup {
                 }),
             }
         }
+        lookup.plan_runs(springs);
         lookup
+    }
+
+    /// The runs of the stepping loop: each sun-mesh group followed by a ring-mesh group of as
+    /// many meshes whose gradients have the shape of `PlanetMeshes` runs planet by planet, the
+    /// rest group by group; kept only where every coordinate then receives its meshes' forces
+    /// in the order the groups give them (so the sums round alike), else all group by group.
+    fn plan_runs(&mut self, springs: &Springs) {
+        self.runs.clear();
+        self.planets.clear();
+        let mut g = 0;
+        while g < self.groups.len() {
+            match self.planet_meshes(springs, g) {
+                Some(planets) if self.planets.len() + planets.len() <= MAX_PLANETS => {
+                    self.runs.push(Run::Planets {
+                        sun: g,
+                        first: self.planets.len(),
+                    });
+                    self.planets.extend(planets);
+                    g += 2;
+                }
+                _ => {
+                    self.runs.push(Run::Group(g));
+                    g += 1;
+                }
+            }
+        }
+        if self.order(springs, true) != self.order(springs, false) {
+            self.runs = (0..self.groups.len()).map(Run::Group).collect();
+            self.planets.clear();
+        }
+    }
+
+    /// Groups `g` and `g + 1` as planet pairs, where their meshes have that shape.
+    fn planet_meshes(&self, springs: &Springs, g: usize) -> Option<Vec<PlanetMeshes>> {
+        let (sun, ring) = (self.groups[g], *self.groups.get(g + 1)?);
+        if sun.end - sun.start != ring.end - ring.start {
+            return None;
+        }
+        let entries = |m: &LookupMesh| {
+            let s = m.row.spring();
+            let (lo, hi) = (springs.start[s], springs.start[s + 1]);
+            (&springs.index[lo..hi], &springs.grad[lo..hi])
+        };
+        let mut planets = Vec::new();
+        for k in 0..sun.end - sun.start {
+            let (ms, mr) = (&self.items[sun.start + k], &self.items[ring.start + k]);
+            let (is, gs) = entries(ms);
+            let (ir, gr) = (entries(mr).0, entries(mr).1);
+            // The sun's x and the planet's zeta from the sun mesh's row, the carrier from its
+            // fourth slot's coordinate: the shape is then checked entry by entry.
+            let (&c0, &p0) = (is.first()?, is.last()?);
+            let (&r0, &p0r) = (ir.first()?, ir.last()?);
+            let (central_s, central_r, planet) = (c0, r0, p0.checked_sub(2)?);
+            if p0r != p0 || central_s + 2 >= CAPACITY || central_r + 2 >= CAPACITY {
+                return None;
+            }
+            let carrier = *is.get(3)?;
+            let slots = |central: usize| {
+                [
+                    central,
+                    central + 1,
+                    central + 2,
+                    carrier,
+                    planet,
+                    planet + 1,
+                    planet + 2,
+                ]
+            };
+            // Each row's entries, in order, on the slots of its shape: their coefficients.
+            let place = |index: &[usize], grad: &[f64], slots: [usize; 7]| {
+                let mut out = [0.0; 7];
+                let mut j = 0;
+                for (&i, &c) in index.iter().zip(grad) {
+                    while j < 7 && slots[j] != i {
+                        j += 1;
+                    }
+                    if j == 7 {
+                        return None;
+                    }
+                    out[j] = c;
+                    j += 1;
+                }
+                Some(out)
+            };
+            let (ss, sr) = (slots(central_s), slots(central_r));
+            let distinct = |a: &[usize; 7]| (0..7).all(|x| (0..x).all(|y| a[x] != a[y]));
+            if !distinct(&ss) || !distinct(&sr) {
+                return None;
+            }
+            let a = place(is, gs, ss)?;
+            let b = place(ir, gr, sr)?;
+            planets.push(PlanetMeshes {
+                central: [byte(central_s), byte(central_r)],
+                carrier: byte(carrier),
+                planet: byte(planet),
+                grad: std::array::from_fn(|j| [a[j], b[j]]),
+                sun_xy: [a[0], a[1]],
+                ring_xy: [b[0], b[1]],
+                planet_xy: [[a[4], a[5]], [b[4], b[5]]],
+            });
+        }
+        Some(planets)
+    }
+
+    /// For each coordinate, the meshes (springs) whose forces it receives, in the order the
+    /// groups one by one (`runs` false) or the runs (true) apply them.
+    fn order(&self, springs: &Springs, runs: bool) -> Vec<Vec<usize>> {
+        let mut order = vec![Vec::new(); CAPACITY];
+        let add = |order: &mut Vec<Vec<usize>>, m: &LookupMesh, skip: Option<usize>| {
+            let s = m.row.spring();
+            let (lo, hi) = (springs.start[s], springs.start[s + 1]);
+            for &i in &springs.index[lo..hi] {
+                if Some(i) != skip {
+                    order[i].push(s);
+                }
+            }
+        };
+        let whole: Vec<Run> = (0..self.groups.len()).map(Run::Group).collect();
+        for run in if runs { &self.runs } else { &whole } {
+            match *run {
+                Run::Group(g) => {
+                    for m in &self.items[self.groups[g].start..self.groups[g].end] {
+                        add(&mut order, m, None);
+                    }
+                }
+                Run::Planets { sun, first } => {
+                    let (gs, gr) = (self.groups[sun], self.groups[sun + 1]);
+                    let n = gs.end - gs.start;
+                    let carrier = |k: usize| usize::from(self.planets[first + k].carrier);
+                    for k in 0..n {
+                        add(&mut order, &self.items[gs.start + k], Some(carrier(k)));
+                        add(&mut order, &self.items[gr.start + k], Some(carrier(k)));
+                    }
+                    // The carrier's terms last, sun meshes then ring meshes (`add_forces`).
+                    for m in (gs.start..gs.end).chain(gr.start..gr.end) {
+                        let k = if m < gr.start {
+                            m - gs.start
+                        } else {
+                            m - gr.start
+                        };
+                        order[carrier(k)].push(self.items[m].row.spring());
+                    }
+                }
+            }
+        }
+        order
     }
 
     /// Brings the records of mesh `mesh`'s curve up to date after the samples in `changed` of
@@ -207,25 +390,126 @@ impl MeshLookup {
 
     /// Adds every mesh's contact force at (q, v) to `force` and writes it to `spring_force`
     /// (`mean`: each mesh at its mean stiffness without separation); with `RECORD` each mesh's
-    /// stiffness of what touches to `k` (the last evaluation of a step, for the outputs).
+    /// stiffness of what touches to `k` (the last evaluation of a step, for the outputs). The
+    /// planet runs write each planet's two deflections and rates to `lanes` (`planets_forces`).
     #[inline]
     pub fn add_forces<const RECORD: bool>(
         &self,
         (q, v): (&[f64; CAPACITY], &[f64; CAPACITY]),
         mean: bool,
         (force, k): (&mut [f64; CAPACITY], &mut [f64; CAPACITY]),
-        spring_force: &mut [f64; CAPACITY],
+        (spring_force, lanes): (&mut [f64; CAPACITY], &mut [f64; CAPACITY]),
     ) {
-        for g in &self.groups {
-            let x = g.scale * (q[usize::from(g.plus)] - q[usize::from(g.minus)]);
-            let mut p = [0.0; 2 * crate::stiffness::contact::SLOTS];
-            for m in &self.items[g.start..g.end] {
-                if mean {
-                    p = m.mean;
-                } else if !m.same_as_previous {
-                    p = self.pairs_of(m, x);
+        for run in &self.runs {
+            match *run {
+                Run::Group(g) => {
+                    let g = &self.groups[g];
+                    let x = g.scale * (q[usize::from(g.plus)] - q[usize::from(g.minus)]);
+                    let mut p = [0.0; 2 * crate::stiffness::contact::SLOTS];
+                    for m in &self.items[g.start..g.end] {
+                        if mean {
+                            p = m.mean;
+                        } else if !m.same_as_previous {
+                            p = self.pairs_of(m, x);
+                        }
+                        m.row.apply::<RECORD>(&p, (q, v), (force, k), spring_force);
+                    }
                 }
-                m.row.apply::<RECORD>(&p, (q, v), (force, k), spring_force);
+                Run::Planets { sun, first } => self.planets_forces::<RECORD>(
+                    (sun, first),
+                    (q, v),
+                    mean,
+                    (force, k),
+                    (spring_force, lanes),
+                ),
+            }
+        }
+    }
+
+    /// `add_forces` of the run `Run::Planets { sun, first }`: each planet's sun and ring mesh
+    /// as the lanes of one row (`PlanetMeshes`), then the carrier's terms of every mesh, the
+    /// sun meshes' then the ring meshes' in planet order, as the groups one by one add them.
+    /// Each planet's two deflections and rates are also written to `lanes` (at `4 (first + k)`,
+    /// k its place in the run: d of the sun mesh, of the ring mesh, then their rates): without
+    /// that store of the lanes side by side, the compiler keeps the two sums apart (callgrind,
+    /// docs/performance.md).
+    #[inline(always)]
+    fn planets_forces<const RECORD: bool>(
+        &self,
+        (sun, first): (usize, usize),
+        (q, v): (&[f64; CAPACITY], &[f64; CAPACITY]),
+        mean: bool,
+        (force, k): (&mut [f64; CAPACITY], &mut [f64; CAPACITY]),
+        (spring_force, lanes): (&mut [f64; CAPACITY], &mut [f64; CAPACITY]),
+    ) {
+        let (gs, gr) = (&self.groups[sun], &self.groups[sun + 1]);
+        let x = [
+            gs.scale * (q[usize::from(gs.plus)] - q[usize::from(gs.minus)]),
+            gr.scale * (q[usize::from(gr.plus)] - q[usize::from(gr.minus)]),
+        ];
+        let n = gs.end - gs.start;
+        let sun_meshes = &self.items[gs.start..gs.end];
+        let ring_meshes = &self.items[gr.start..gr.end];
+        let planets = &self.planets[first..first + n];
+        let held = &mut lanes.as_chunks_mut::<4>().0[first..first + n];
+        let mut ps = [0.0; 2 * crate::stiffness::contact::SLOTS];
+        let mut pr = ps;
+        let meshes = sun_meshes.iter().zip(ring_meshes);
+        for (((ms, mr), pm), h) in meshes.zip(planets).zip(held.iter_mut()) {
+            if mean {
+                (ps, pr) = (ms.mean, mr.mean);
+            } else {
+                if !ms.same_as_previous {
+                    ps = self.pairs_of(ms, x[0]);
+                }
+                if !mr.same_as_previous {
+                    pr = self.pairs_of(mr, x[1]);
+                }
+            }
+            // In the buffers: `plan_runs` placed the triples below CAPACITY.
+            let cs = usize::from(pm.central[0]).min(CAPACITY - 3);
+            let cr = usize::from(pm.central[1]).min(CAPACITY - 3);
+            let pz = usize::from(pm.planet).min(CAPACITY - 3);
+            let ct = usize::from(pm.carrier);
+            let g = &pm.grad;
+            let mut d = [g[0][0] * q[cs], g[0][1] * q[cr]];
+            let mut dv = [g[0][0] * v[cs], g[0][1] * v[cr]];
+            for j in 1..3 {
+                d = [d[0] + g[j][0] * q[cs + j], d[1] + g[j][1] * q[cr + j]];
+                dv = [dv[0] + g[j][0] * v[cs + j], dv[1] + g[j][1] * v[cr + j]];
+            }
+            let (xq, xv) = (q[ct], v[ct]);
+            d = [d[0] + g[3][0] * xq, d[1] + g[3][1] * xq];
+            dv = [dv[0] + g[3][0] * xv, dv[1] + g[3][1] * xv];
+            for j in 0..3 {
+                let (xq, xv) = (q[pz + j], v[pz + j]);
+                d = [d[0] + g[4 + j][0] * xq, d[1] + g[4 + j][1] * xq];
+                dv = [dv[0] + g[4 + j][0] * xv, dv[1] + g[4 + j][1] * xv];
+            }
+            *h = [d[0], d[1], dv[0], dv[1]];
+            if RECORD {
+                k[usize::from(ms.spring)] = ms.row.touching_at(&ps, d[0]);
+                k[usize::from(mr.spring)] = mr.row.touching_at(&pr, d[1]);
+            }
+            let fs = ms.row.force(&ps, d[0], dv[0]);
+            let fr = mr.row.force(&pr, d[1], dv[1]);
+            spring_force[usize::from(ms.spring)] = fs;
+            spring_force[usize::from(mr.spring)] = fr;
+            force[cs] -= pm.sun_xy[0] * fs;
+            force[cs + 1] -= pm.sun_xy[1] * fs;
+            force[cs + 2] -= g[2][0] * fs;
+            force[cr] -= pm.ring_xy[0] * fr;
+            force[cr + 1] -= pm.ring_xy[1] * fr;
+            force[cr + 2] -= g[2][1] * fr;
+            let [zs, zr] = pm.planet_xy;
+            force[pz] = force[pz] - zs[0] * fs - zr[0] * fr;
+            force[pz + 1] = force[pz + 1] - zs[1] * fs - zr[1] * fr;
+            force[pz + 2] = force[pz + 2] - g[6][0] * fs - g[6][1] * fr;
+        }
+        for (lane, meshes) in [sun_meshes, ring_meshes].into_iter().enumerate() {
+            for (m, pm) in meshes.iter().zip(planets) {
+                let f = spring_force[usize::from(m.spring)];
+                force[usize::from(pm.carrier)] -= pm.grad[3][lane] * f;
             }
         }
     }

@@ -27,6 +27,8 @@ pub struct Scratch {
     pub k: Buf,
     pub force: Buf,
     pub spring_force: Buf,
+    /// Each planet run's mesh deflections and rates (`MeshLookup::add_forces`).
+    pub lanes: Buf,
     /// Each mesh's tooth pairs at the evaluated positions.
     pub pairs: SlotBuf,
 }
@@ -55,6 +57,7 @@ impl Scratch {
             k: &mut self.k,
             force: &mut self.force,
             spring_force: &mut self.spring_force,
+            lanes: &mut self.lanes,
             pairs: &mut self.pairs,
         }
     }
@@ -73,6 +76,7 @@ pub struct Buffers<'a> {
     pub k: &'a mut [f64; CAPACITY],
     pub force: &'a mut [f64; CAPACITY],
     pub spring_force: &'a mut [f64; CAPACITY],
+    pub lanes: &'a mut [f64; CAPACITY],
     pub pairs: &'a mut [Slots; CAPACITY],
 }
 
@@ -87,6 +91,7 @@ impl Buffers<'_> {
             k: self.k,
             force: self.force,
             spring_force: self.spring_force,
+            lanes: self.lanes,
             pairs: self.pairs,
         }
     }
@@ -154,6 +159,7 @@ impl RightHandSide {
             k,
             force: buf(),
             spring_force: buf(),
+            lanes: buf(),
             pairs: slot_buf(),
         }
     }
@@ -176,7 +182,7 @@ impl RightHandSide {
     /// Generalised forces at (q, v) into `force` (springs, meshes, rotating frame, the drive and
     /// load torques of `inputs` about the step's `exchange` speeds, `ports`), each spring's
     /// force into `spring_force`; with `RECORD` each mesh's stiffness of what touches into `k`
-    /// (the outputs read it after the step's last evaluation).
+    /// (the outputs read it after the step's last evaluation); `lanes` is the meshes' scratch.
     #[inline]
     pub fn forces<const RECORD: bool>(
         &self,
@@ -184,11 +190,11 @@ impl RightHandSide {
         (q, v): (&[f64; CAPACITY], &[f64; CAPACITY]),
         k: &mut [f64; CAPACITY],
         force: &mut [f64; CAPACITY],
-        spring_force: &mut [f64; CAPACITY],
+        (spring_force, lanes): (&mut [f64; CAPACITY], &mut [f64; CAPACITY]),
     ) {
         force[..self.asm.layout.len].fill(0.0);
         self.lookup
-            .add_forces::<RECORD>((q, v), self.mean_mesh, (force, k), spring_force);
+            .add_forces::<RECORD>((q, v), self.mean_mesh, (force, k), (spring_force, lanes));
         self.asm.springs.add_forces(k, q, v, force, spring_force);
         self.modal.add_forces(v, force);
         let f = force;
@@ -227,7 +233,13 @@ impl RightHandSide {
         exchange: &Exchange,
         b: Buffers<'_>,
     ) {
-        self.forces::<RECORD>((inputs, exchange), (b.q, b.v), b.k, b.force, b.spring_force);
+        self.forces::<RECORD>(
+            (inputs, exchange),
+            (b.q, b.v),
+            b.k,
+            b.force,
+            (b.spring_force, b.lanes),
+        );
         self.minv.mul(b.force, b.a);
     }
 

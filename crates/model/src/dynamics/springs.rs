@@ -278,13 +278,30 @@ impl MeshRow {
         if RECORD {
             k[usize::from(self.row.spring)] = self.touching_at(pairs, d);
         }
+        let f = self.force(pairs, d, dv);
+        let r = &self.row;
+        out[usize::from(r.spring)] = f;
+        for j in 0..7 {
+            force[usize::from(r.index[j])] -= r.grad[j] * f;
+        }
+    }
+
+    /// Its damping coefficient, backlash (m) and rear-flank stiffness (N/m).
+    pub fn law(&self) -> (f64, f64, f64) {
+        (self.row.c, self.backlash, self.rear_stiffness)
+    }
+
+    /// The contact force at the deflection `d` and its rate `dv` with the pairs `pairs` (the
+    /// law of `apply`).
+    #[inline(always)]
+    pub fn force(&self, pairs: &Slots, d: f64, dv: f64) -> f64 {
         let mut front = 0.0;
         for p in pairs.chunks_exact(2) {
             front += (p[0] * d - p[1]).max(0.0);
         }
         let damping = self.row.c * dv;
         // Front flanks nearly always; the rear flanks only beyond the backlash.
-        let f = if front > 0.0 {
+        if front > 0.0 {
             (front + damping).max(0.0)
         } else {
             let rear = self.rear_stiffness * (d + self.backlash);
@@ -293,11 +310,6 @@ impl MeshRow {
             } else {
                 0.0
             }
-        };
-        let r = &self.row;
-        out[usize::from(r.spring)] = f;
-        for j in 0..7 {
-            force[usize::from(r.index[j])] -= r.grad[j] * f;
         }
     }
 
@@ -307,8 +319,9 @@ impl MeshRow {
         self.touching_at(pairs, self.row.deflection(q))
     }
 
+    /// Stiffness of what touches at the deflection `d` (`touching`).
     #[inline(always)]
-    fn touching_at(&self, pairs: &Slots, d: f64) -> f64 {
+    pub fn touching_at(&self, pairs: &Slots, d: f64) -> f64 {
         let mut front = 0.0;
         for p in pairs.chunks_exact(2) {
             front += if p[0] * d > p[1] { p[0] } else { 0.0 };
