@@ -451,11 +451,12 @@ impl MeshLookup {
         let sun_meshes = &self.items[gs.start..gs.end];
         let ring_meshes = &self.items[gr.start..gr.end];
         let planets = &self.planets[first..first + n];
-        let held = &mut lanes.as_chunks_mut::<4>().0[first..first + n];
+        // Inside `lanes`: `plan_runs` holds at most MAX_PLANETS planets in all.
+        let held = lanes[4 * first..4 * (first + n)].chunks_exact_mut(4);
         let mut ps = [0.0; 2 * crate::stiffness::contact::SLOTS];
         let mut pr = ps;
         let meshes = sun_meshes.iter().zip(ring_meshes);
-        for (((ms, mr), pm), h) in meshes.zip(planets).zip(held.iter_mut()) {
+        for (((ms, mr), pm), h) in meshes.zip(planets).zip(held) {
             if mean {
                 (ps, pr) = (ms.mean, mr.mean);
             } else {
@@ -486,7 +487,7 @@ impl MeshLookup {
                 d = [d[0] + g[4 + j][0] * xq, d[1] + g[4 + j][1] * xq];
                 dv = [dv[0] + g[4 + j][0] * xv, dv[1] + g[4 + j][1] * xv];
             }
-            *h = [d[0], d[1], dv[0], dv[1]];
+            h.copy_from_slice(&[d[0], d[1], dv[0], dv[1]]);
             if RECORD {
                 k[usize::from(ms.spring)] = ms.row.touching_at(&ps, d[0]);
                 k[usize::from(mr.spring)] = mr.row.touching_at(&pr, d[1]);
