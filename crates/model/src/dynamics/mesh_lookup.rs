@@ -56,6 +56,8 @@ struct LookupGroup {
 /// coefficient 0 and adds an exact zero), so the deflections are bit-identical.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct PlanetMeshes {
+    /// The two meshes (copies of their `items`, so that a run reads one record per planet).
+    meshes: [LookupMesh; 2],
     /// First coordinate (x) of the sun's and of the ring's (x, y, theta).
     central: [u8; 2],
     carrier: u8,
@@ -75,11 +77,15 @@ struct PlanetMeshes {
 const MAX_PLANETS: usize = CAPACITY / 4;
 
 /// What the stepping loop runs, in the order of the groups: a group mesh by mesh, or a stage's
-/// sun-mesh group `sun` and ring-mesh group `sun + 1` planet by planet (`planets[first..]`).
+/// sun-mesh group `sun` and ring-mesh group `sun + 1` planet by planet (`planets[first..end]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Run {
     Group(usize),
-    Planets { sun: usize, first: usize },
+    Planets {
+        sun: usize,
+        first: usize,
+        end: usize,
+    },
 }
 
 /// All mesh curves of a model. Meshes with the same curve (the planets of a stage, whose
@@ -205,6 +211,7 @@ impl MeshLookup {
                     self.runs.push(Run::Planets {
                         sun: g,
                         first: self.planets.len(),
+                        end: self.planets.len() + planets.len(),
                     });
                     self.planets.extend(planets);
                     g += 2;
@@ -281,6 +288,7 @@ impl MeshLookup {
             let a = place(is, gs, ss)?;
             let b = place(ir, gr, sr)?;
             planets.push(PlanetMeshes {
+                meshes: [*ms, *mr],
                 central: [byte(central_s), byte(central_r)],
                 carrier: byte(carrier),
                 planet: byte(planet),
@@ -314,7 +322,7 @@ impl MeshLookup {
                         add(&mut order, m, None);
                     }
                 }
-                Run::Planets { sun, first } => {
+                Run::Planets { sun, first, .. } => {
                     let (gs, gr) = (self.groups[sun], self.groups[sun + 1]);
                     let n = gs.end - gs.start;
                     let carrier = |k: usize| usize::from(self.planets[first + k].carrier);
@@ -415,8 +423,8 @@ impl MeshLookup {
                         m.row.apply::<RECORD>(&p, (q, v), (force, k), spring_force);
                     }
                 }
-                Run::Planets { sun, first } => self.planets_forces::<RECORD>(
-                    (sun, first),
+                Run::Planets { sun, first, end } => self.planets_forces::<RECORD>(
+                    (sun, first, end),
                     (q, v),
                     mean,
                     (force, k),
@@ -436,7 +444,7 @@ impl MeshLookup {
     #[inline(always)]
     fn planets_forces<const RECORD: bool>(
         &self,
-        (sun, first): (usize, usize),
+        (sun, first, end): (usize, usize, usize),
         (q, v): (&[f64; CAPACITY], &[f64; CAPACITY]),
         mean: bool,
         (force, k): (&mut [f64; CAPACITY], &mut [f64; CAPACITY]),
@@ -447,16 +455,11 @@ impl MeshLookup {
             gs.scale * (q[usize::from(gs.plus)] - q[usize::from(gs.minus)]),
             gr.scale * (q[usize::from(gr.plus)] - q[usize::from(gr.minus)]),
         ];
-        let n = gs.end - gs.start;
-        let sun_meshes = &self.items[gs.start..gs.end];
-        let ring_meshes = &self.items[gr.start..gr.end];
-        let planets = &self.planets[first..first + n];
-        // Inside `lanes`: `plan_runs` holds at most MAX_PLANETS planets in all.
-        let held = lanes[4 * first..4 * (first + n)].chunks_exact_mut(4);
+        let planets = &self.planets[first..end];
         let mut ps = [0.0; 2 * crate::stiffness::contact::SLOTS];
         let mut pr = ps;
-        let meshes = sun_meshes.iter().zip(ring_meshes);
-        for (((ms, mr), pm), h) in meshes.zip(planets).zip(held) {
+        for (i, pm) in (first..).zip(planets) {
+            let [ms, mr] = &pm.meshes;
             if mean {
                 (ps, pr) = (ms.mean, mr.mean);
             } else {
@@ -487,7 +490,9 @@ impl MeshLookup {
                 d = [d[0] + g[4 + j][0] * xq, d[1] + g[4 + j][1] * xq];
                 dv = [dv[0] + g[4 + j][0] * xv, dv[1] + g[4 + j][1] * xv];
             }
-            h.copy_from_slice(&[d[0], d[1], dv[0], dv[1]]);
+            // Inside `lanes`: `plan_runs` holds at most MAX_PLANETS planets in all.
+            let at = (4 * i) & (CAPACITY - 4);
+            lanes[at..at + 4].copy_from_slice(&[d[0], d[1], dv[0], dv[1]]);
             if RECORD {
                 k[usize::from(ms.spring)] = ms.row.touching_at(&ps, d[0]);
                 k[usize::from(mr.spring)] = mr.row.touching_at(&pr, d[1]);
@@ -507,9 +512,9 @@ impl MeshLookup {
             force[pz + 1] = force[pz + 1] - zs[1] * fs - zr[1] * fr;
             force[pz + 2] = force[pz + 2] - g[6][0] * fs - g[6][1] * fr;
         }
-        for (lane, meshes) in [sun_meshes, ring_meshes].into_iter().enumerate() {
-            for (m, pm) in meshes.iter().zip(planets) {
-                let f = spring_force[usize::from(m.spring)];
+        for lane in 0..2 {
+            for pm in planets {
+                let f = spring_force[usize::from(pm.meshes[lane].spring)];
                 force[usize::from(pm.carrier)] -= pm.grad[3][lane] * f;
             }
         }
