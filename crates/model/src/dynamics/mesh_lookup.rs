@@ -540,3 +540,101 @@ impl MeshLookup {
         (m.base + i as usize, w - i as f64)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::buffers::{buf, Buf};
+    use super::super::interface::{Inputs, ModelOptions};
+    use super::super::model::Model;
+    use super::*;
+    use crate::description::{CrackLevel, GearboxDescription};
+    use crate::stiffness::Fidelity;
+
+    /// The meshes group by group, one by one: what `add_forces` computes without the runs.
+    fn one_by_one<const RECORD: bool>(
+        l: &MeshLookup,
+        (q, v): (&[f64; CAPACITY], &[f64; CAPACITY]),
+        mean: bool,
+        (force, k): (&mut [f64; CAPACITY], &mut [f64; CAPACITY]),
+        out: &mut [f64; CAPACITY],
+    ) {
+        for g in &l.groups {
+            let x = g.scale * (q[usize::from(g.plus)] - q[usize::from(g.minus)]);
+            let mut p = [0.0; 2 * crate::stiffness::contact::SLOTS];
+            for m in &l.items[g.start..g.end] {
+                if mean {
+                    p = m.mean;
+                } else if !m.same_as_previous {
+                    p = l.pairs_of(m, x);
+                }
+                m.row.apply::<RECORD>(&p, (q, v), (force, k), out);
+            }
+        }
+    }
+
+    fn bits(b: &Buf) -> Vec<u64> {
+        b.iter().map(|x| x.to_bits()).collect()
+    }
+
+    /// `add_forces` against the meshes one by one at (q, v), bit for bit.
+    fn check_bits<const RECORD: bool>(l: &MeshLookup, q: &Buf, v: &Buf, mean: bool) {
+        let (mut f1, mut k1, mut o1, mut lanes) = (buf(), buf(), buf(), buf());
+        let (mut f2, mut k2, mut o2) = (buf(), buf(), buf());
+        l.add_forces::<RECORD>((q, v), mean, (&mut f1, &mut k1), (&mut o1, &mut lanes));
+        one_by_one::<RECORD>(l, (q, v), mean, (&mut f2, &mut k2), &mut o2);
+        assert_eq!(bits(&f1), bits(&f2), "generalised forces (mean {mean})");
+        assert_eq!(bits(&k1), bits(&k2), "touching stiffness (mean {mean})");
+        assert_eq!(bits(&o1), bits(&o2), "mesh forces (mean {mean})");
+    }
+
+    /// The paper's gearbox runs each stage planet by planet (a sun mesh and a ring mesh as
+    /// the lanes of one row) and gets the forces, the touching stiffnesses and the generalised
+    /// forces of the meshes one by one bit for bit: loaded, unloaded and driven backwards
+    /// through the backlash onto the rear flanks, with and without the mean stiffness, in
+    /// both fidelities and with a crack.
+    #[test]
+    fn the_planet_runs_give_the_forces_of_the_meshes_one_by_one() {
+        let through = CrackLevel {
+            depth_fraction: 0.5,
+            width: 0.0,
+            through: true,
+        };
+        for (fidelity, crack) in [
+            (Fidelity::Flexible, through),
+            (Fidelity::Rigid, CrackLevel::HEALTHY),
+        ] {
+            let options = ModelOptions {
+                fidelity,
+                ..ModelOptions::default()
+            };
+            let m = Model::new(&GearboxDescription::paper(), options, crack).unwrap();
+            let l = &m.rhs.lookup;
+            let planet_runs = l
+                .runs
+                .iter()
+                .filter(|r| matches!(r, Run::Planets { .. }))
+                .count();
+            assert_eq!(planet_runs, 2, "both stages planet by planet");
+            assert_eq!(l.runs.len(), 2);
+            let inputs = Inputs {
+                input_speed: 60.0 * std::f64::consts::PI,
+                input_torque: 0.0,
+                load_torque: 100.0,
+                input_torque_slope: 0.0,
+                load_torque_slope: 0.0,
+            };
+            let q0 = m.initial_state(&inputs).q;
+            for scale in [1.0, 0.0, -3.0] {
+                let (mut q, mut v) = (buf(), buf());
+                for (i, &x) in q0.iter().enumerate() {
+                    q[i] = scale * x + 1e-7 * (0.7 * i as f64).sin();
+                    v[i] = 1e-2 * (1.3 * i as f64).cos();
+                }
+                for mean in [false, true] {
+                    check_bits::<true>(l, &q, &v, mean);
+                    check_bits::<false>(l, &q, &v, mean);
+                }
+            }
+        }
+    }
+}

@@ -697,3 +697,113 @@ fn row<const N: usize>(spring: usize, idx: &[usize], grad: &[f64], c: f64) -> Ro
     r.grad[..grad.len()].copy_from_slice(grad);
     r
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::buffers::{buf, Buf};
+    use super::super::interface::{Inputs, ModelOptions};
+    use super::super::model::Model;
+    use super::*;
+    use crate::description::{CrackLevel, GearboxDescription};
+    use crate::stiffness::Fidelity;
+
+    /// The linear springs one by one in the groups' order: what `add_forces` computes without
+    /// the pairs.
+    fn one_by_one(
+        s: &Springs,
+        (k, q, v): (&[f64; CAPACITY], &[f64; CAPACITY], &[f64; CAPACITY]),
+        force: &mut [f64; CAPACITY],
+        out: &mut [f64; CAPACITY],
+    ) {
+        for g in &s.ground {
+            let (i, n) = (usize::from(g.index), usize::from(g.spring));
+            let f = k[n] * q[i] + g.c * v[i];
+            out[n] = f;
+            force[i] -= f;
+        }
+        for r in &s.short {
+            r.apply(k, q, v, force, out);
+        }
+        for r in &s.long {
+            r.apply(k, q, v, force, out);
+        }
+    }
+
+    /// Positions and speeds with every coordinate moved and moving, about `q0`.
+    fn moved(q0: &[f64]) -> (Buf, Buf) {
+        let (mut q, mut v) = (buf(), buf());
+        for (i, &x) in q0.iter().enumerate() {
+            q[i] = x + 1e-6 * (0.7 * i as f64).sin();
+            v[i] = 1e-3 * (1.3 * i as f64).cos();
+        }
+        (q, v)
+    }
+
+    /// Both force buffers of `s` at (q, v), from `add_forces` and one by one, bit for bit.
+    fn check_bits(s: &Springs, q: &[f64; CAPACITY], v: &[f64; CAPACITY]) {
+        let mut k = buf();
+        k[..s.len()].copy_from_slice(&s.k);
+        let (mut f1, mut o1, mut f2, mut o2) = (buf(), buf(), buf(), buf());
+        s.add_forces(&k, q, v, &mut f1, &mut o1);
+        one_by_one(s, (&k, q, v), &mut f2, &mut o2);
+        let bits = |b: &Buf| b.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&f1), bits(&f2), "generalised forces");
+        assert_eq!(bits(&o1), bits(&o2), "spring forces");
+    }
+
+    /// The paper's gearbox runs its bearings as pairs (the x and y bearings of each stage's
+    /// sun, ring and carrier; each planet's radial and tangential bearing, the first planet's
+    /// at angle 0 with a zero on the carrier's other axis) and gets the forces of the springs
+    /// one by one bit for bit, in both fidelities.
+    #[test]
+    fn the_paired_springs_give_the_forces_of_the_springs_one_by_one() {
+        for fidelity in [Fidelity::Flexible, Fidelity::Rigid] {
+            let options = ModelOptions {
+                fidelity,
+                ..ModelOptions::default()
+            };
+            let d = GearboxDescription::paper();
+            let m = Model::new(&d, options, CrackLevel::HEALTHY).unwrap();
+            let s = &m.rhs.asm.springs;
+            assert_eq!(s.lanes.ground_pairs.len(), 6);
+            assert_eq!(s.lanes.ground.len(), 2, "the rings' torsional supports");
+            assert_eq!(s.lanes.pairs.len(), 7, "3 + 4 planets");
+            assert_eq!(s.lanes.two.len(), 3, "the shafts");
+            assert!(s.lanes.short.is_empty() && s.lanes.long.is_empty());
+            let inputs = Inputs {
+                input_speed: 60.0 * std::f64::consts::PI,
+                input_torque: 0.0,
+                load_torque: 100.0,
+                input_torque_slope: 0.0,
+                load_torque_slope: 0.0,
+            };
+            let (q, v) = moved(&m.initial_state(&inputs).q);
+            check_bits(s, &q, &v);
+        }
+    }
+
+    /// Where pairing would change the order in which a coordinate sums its springs' forces,
+    /// the springs stay one by one.
+    #[test]
+    fn pairs_that_would_reorder_a_sum_are_not_made() {
+        let name = SpringName::InputShaft;
+        let mut s = Springs::new();
+        // Spring 0 acts on coordinate 5 before springs 1 and 2, which would pair (first
+        // entries on 0 and 1, both on 5 and 6) but then act on 5 before it.
+        s.push(name, &[(3, 1.0), (5, 0.5), (6, -0.25)], 1e6, 10.0);
+        s.push(name, &[(0, 1.0), (5, -0.3), (6, 0.7)], 2e6, 20.0);
+        s.push(name, &[(1, 1.0), (5, 0.9), (6, -0.1)], 3e6, 30.0);
+        s.finish();
+        assert!(s.lanes.pairs.is_empty());
+        assert_eq!(s.lanes.short.len(), 3);
+        let (q, v) = moved(&[0.0; 8]);
+        check_bits(&s, &q, &v);
+        // Without spring 0 they pair.
+        let mut t = Springs::new();
+        t.push(name, &[(0, 1.0), (5, -0.3), (6, 0.7)], 2e6, 20.0);
+        t.push(name, &[(1, 1.0), (5, 0.9), (6, -0.1)], 3e6, 30.0);
+        t.finish();
+        assert_eq!(t.lanes.pairs.len(), 1);
+        check_bits(&t, &q, &v);
+    }
+}
