@@ -7,7 +7,7 @@ use super::model::{FmuModel, Notice, ResourceDir};
 use super::number::Num;
 use super::state_bytes;
 use super::types::fmi2Status;
-use super::variables::{Causality, Kind, Value, Values, Variability, Variable};
+use super::variables::{Causality, Kind, Value, Values, Variability, Variable, VariableIndex};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 
@@ -194,10 +194,18 @@ pub struct Instance<M: FmuModel> {
     model: Option<M>,
     /// fmi2GetString's results, valid until the next fmi2GetString on this instance.
     strings: Vec<CString>,
-    /// The outputs before the current step, to put back if the step produced NaN or Inf.
+    /// The calculated values (`calculated`) before the current step, to put back if the step
+    /// failed or produced NaN or Inf.
     previous_outputs: Vec<Value>,
+    /// Table positions of the calculated variables (outputs, locals, calculated parameters):
+    /// what a step writes, so what is saved before it and checked after it. Only these, not the
+    /// whole table: the copy of every value and the scan cost about 1 400 instructions a step of
+    /// the gearbox (callgrind, docs/performance.md).
+    calculated: Vec<usize>,
     /// An input changed since the outputs were computed (direct feedthrough on the next get).
     inputs_changed: bool,
+    /// Where each value reference sits in `M::VARIABLES`.
+    index: VariableIndex,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -209,7 +217,11 @@ impl<M: FmuModel> Instance<M> {
             model: None,
             strings: Vec::new(),
             previous_outputs: Vec::new(),
+            calculated: (0..M::VARIABLES.len())
+                .filter(|&i| Self::calculated(&M::VARIABLES[i]))
+                .collect(),
             inputs_changed: false,
+            index: VariableIndex::new(M::VARIABLES),
         }
     }
 
@@ -271,7 +283,7 @@ impl<M: FmuModel> Instance<M> {
         let initialized = model.initialize(&mut self.state.values, self.state.start_time);
         self.log_notices();
         initialized.map_err(Fail::error)?;
-        self.check_outputs_finite("the initial outputs")?;
+        self.check_outputs_finite(|| "the initial outputs".to_owned())?;
         self.state.needs_init = false;
         Ok(())
     }
@@ -289,18 +301,42 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    fn check_outputs_finite(&self, when: &str) -> Outcome {
-        for (v, x) in M::VARIABLES.iter().zip(&self.state.values.values) {
-            if let Value::Real(x) = x {
+    /// Refuses NaN or Inf in a calculated value; `when` names the moment (built only on a
+    /// refusal: the check runs after every step).
+    fn check_outputs_finite(&self, when: impl Fn() -> String) -> Outcome {
+        for &i in &self.calculated {
+            if let Value::Real(x) = &self.state.values.values[i] {
                 if !x.is_finite() {
                     return Err(Fail::error(format!(
-                        "{when}: {} = {x} at t = {} s; the integration diverged",
-                        v.name, self.state.time
+                        "{}: {} = {x} at t = {} s; the integration diverged",
+                        when(),
+                        M::VARIABLES[i].name,
+                        self.state.time
                     )));
                 }
             }
         }
         Ok(())
+    }
+
+    /// Keeps the calculated values before a step (`previous_outputs`).
+    fn save_outputs(&mut self) {
+        let values = &self.state.values.values;
+        if self.previous_outputs.len() != self.calculated.len() {
+            self.previous_outputs = self.calculated.iter().map(|&i| values[i].clone()).collect();
+        } else {
+            for (p, &i) in self.previous_outputs.iter_mut().zip(&self.calculated) {
+                p.clone_from(&values[i]);
+            }
+        }
+    }
+
+    /// Puts back the calculated values `save_outputs` kept.
+    fn restore_outputs(&mut self) {
+        let values = &mut self.state.values.values;
+        for (p, &i) in self.previous_outputs.iter().zip(&self.calculated) {
+            values[i].clone_from(p);
+        }
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Outcome {
@@ -363,8 +399,10 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    fn variable(vr: u32) -> Outcome<(usize, &'static Variable)> {
-        let i = Values::index(M::VARIABLES, vr)
+    fn variable(&self, vr: u32) -> Outcome<(usize, &'static Variable)> {
+        let i = self
+            .index
+            .position(vr)
             .ok_or_else(|| Fail::error(format!("unknown value reference {vr}")))?;
         Ok((i, &M::VARIABLES[i]))
     }
@@ -381,9 +419,9 @@ impl<M: FmuModel> Instance<M> {
 
     /// Checks that every value reference exists and has this type; returns nothing so that
     /// the hot path (inputs and outputs every step) does not allocate.
-    fn resolve(vrs: &[u32], kind: Kind) -> Outcome {
+    fn resolve(&self, vrs: &[u32], kind: Kind) -> Outcome {
         for &vr in vrs {
-            let (_, v) = Self::variable(vr)?;
+            let (_, v) = self.variable(vr)?;
             Self::check_kind(v, vr, kind)?;
         }
         Ok(())
@@ -403,10 +441,10 @@ impl<M: FmuModel> Instance<M> {
         kind: Kind,
         mut write: impl FnMut(usize, &Value),
     ) -> Outcome {
-        Self::resolve(vrs, kind)?;
+        self.resolve(vrs, kind)?;
         let calculated = vrs
             .iter()
-            .filter_map(|&vr| Values::index(M::VARIABLES, vr))
+            .filter_map(|&vr| self.index.position(vr))
             .map(|i| &M::VARIABLES[i])
             .find(|v| Self::calculated(v));
         if let Some(v) = calculated {
@@ -426,7 +464,7 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         for (k, &vr) in vrs.iter().enumerate() {
-            let i = Values::index(M::VARIABLES, vr).expect("resolved");
+            let i = self.index.position(vr).expect("resolved");
             write(k, &self.state.values.values[i]);
         }
         Ok(())
@@ -520,9 +558,9 @@ impl<M: FmuModel> Instance<M> {
     /// parameters reach the model at once (so a bad combination is refused here, not later).
     /// `value_at(k)` is the value for `vrs[k]`.
     pub fn set(&mut self, vrs: &[u32], kind: Kind, value_at: impl Fn(usize) -> Value) -> Outcome {
-        Self::resolve(vrs, kind)?;
+        self.resolve(vrs, kind)?;
         for (k, &vr) in vrs.iter().enumerate() {
-            let (_, v) = Self::variable(vr)?;
+            let (_, v) = self.variable(vr)?;
             self.check_settable(v)?;
             Self::check_value(v, &value_at(k))?;
         }
@@ -530,13 +568,13 @@ impl<M: FmuModel> Instance<M> {
         // refuse it): taken before anything is stored, so a refusal puts back the inputs of the
         // same call too (issue 14, finding 10).
         let parameter_changes = vrs.iter().enumerate().any(|(k, &vr)| {
-            Self::variable(vr).is_ok_and(|(i, v)| {
+            self.variable(vr).is_ok_and(|(i, v)| {
                 v.causality == Causality::Parameter && self.state.values.values[i] != value_at(k)
             })
         });
         let before = parameter_changes.then(|| self.state.values.clone());
         for (k, &vr) in vrs.iter().enumerate() {
-            let (i, v) = Self::variable(vr)?;
+            let (i, v) = self.variable(vr)?;
             let value = value_at(k);
             if v.causality == Causality::Input && self.state.values.values[i] != value {
                 self.inputs_changed = true;
@@ -587,18 +625,19 @@ impl<M: FmuModel> Instance<M> {
         // A step the model cannot take in bounded time is refused before anything changes, so
         // the instance stays usable (issue 14, finding 11).
         model.check_step(h).map_err(Fail::error)?;
-        self.previous_outputs.clone_from(&self.state.values.values);
+        self.save_outputs();
         // Step from the master's clock (within the tolerance above) by exactly its h.
+        let model = self.model.as_mut().expect("built in step mode");
         let stepped = model.do_step(&mut self.state.values, t, h);
         self.log_notices();
         if let Err(e) = stepped {
-            self.state.values.values.clone_from(&self.previous_outputs);
+            self.restore_outputs();
             self.state.mode = Mode::Error;
             return Err(Fail::error(e));
         }
         let end = t + h;
-        if let Err(fail) = self.check_outputs_finite(&format!("the step to {end} s")) {
-            self.state.values.values.clone_from(&self.previous_outputs);
+        if let Err(fail) = self.check_outputs_finite(|| format!("the step to {end} s")) {
+            self.restore_outputs();
             self.state.mode = Mode::Error;
             return Err(fail);
         }
