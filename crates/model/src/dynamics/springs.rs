@@ -286,11 +286,6 @@ impl MeshRow {
         }
     }
 
-    /// Its damping coefficient, backlash (m) and rear-flank stiffness (N/m).
-    pub fn law(&self) -> (f64, f64, f64) {
-        (self.row.c, self.backlash, self.rear_stiffness)
-    }
-
     /// The contact force at the deflection `d` and its rate `dv` with the pairs `pairs` (the
     /// law of `apply`).
     #[inline(always)]
@@ -574,7 +569,8 @@ impl Springs {
 
     /// Adds every linear spring's generalised force to `force` and writes its force k d + c d'
     /// to `spring_force` (the meshes are applied by `mesh_lookup`). `finish` must have been
-    /// called (the damping is read from the groups).
+    /// called (the damping is read from the groups, and so is the stiffness of the paired
+    /// springs: a linear spring's stiffness is the constant of `k` that `finish` saw).
     #[inline]
     pub fn add_forces(
         &self,
