@@ -210,16 +210,22 @@ pub struct Instance<M: FmuModel> {
 
 impl<M: FmuModel> Instance<M> {
     pub fn new(logger: Logger, resources: ResourceDir) -> Instance<M> {
+        let state = InstanceState::start(M::VARIABLES);
+        let calculated: Vec<usize> = (0..M::VARIABLES.len())
+            .filter(|&i| Self::calculated(&M::VARIABLES[i]))
+            .collect();
         Instance {
             logger,
-            state: InstanceState::start(M::VARIABLES),
+            // One slot per calculated value from the start (the table never changes size).
+            previous_outputs: calculated
+                .iter()
+                .map(|&i| state.values.values[i].clone())
+                .collect(),
+            calculated,
+            state,
             resources,
             model: None,
             strings: Vec::new(),
-            previous_outputs: Vec::new(),
-            calculated: (0..M::VARIABLES.len())
-                .filter(|&i| Self::calculated(&M::VARIABLES[i]))
-                .collect(),
             inputs_changed: false,
             index: VariableIndex::new(M::VARIABLES),
         }
@@ -322,12 +328,8 @@ impl<M: FmuModel> Instance<M> {
     /// Keeps the calculated values before a step (`previous_outputs`).
     fn save_outputs(&mut self) {
         let values = &self.state.values.values;
-        if self.previous_outputs.len() != self.calculated.len() {
-            self.previous_outputs = self.calculated.iter().map(|&i| values[i].clone()).collect();
-        } else {
-            for (p, &i) in self.previous_outputs.iter_mut().zip(&self.calculated) {
-                p.clone_from(&values[i]);
-            }
+        for (p, &i) in self.previous_outputs.iter_mut().zip(&self.calculated) {
+            p.clone_from(&values[i]);
         }
     }
 

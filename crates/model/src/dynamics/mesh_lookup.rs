@@ -243,7 +243,7 @@ impl MeshLookup {
         for k in 0..sun.end - sun.start {
             let (ms, mr) = (&self.items[sun.start + k], &self.items[ring.start + k]);
             let (is, gs) = entries(ms);
-            let (ir, gr) = (entries(mr).0, entries(mr).1);
+            let (ir, gr) = entries(mr);
             // The sun's x and the planet's zeta from the sun mesh's row, the carrier from its
             // fourth slot's coordinate: the shape is then checked entry by entry.
             let (&c0, &p0) = (is.first()?, is.last()?);
@@ -411,17 +411,7 @@ impl MeshLookup {
         for run in &self.runs {
             match *run {
                 Run::Group(g) => {
-                    let g = &self.groups[g];
-                    let x = g.scale * (q[usize::from(g.plus)] - q[usize::from(g.minus)]);
-                    let mut p = [0.0; 2 * crate::stiffness::contact::SLOTS];
-                    for m in &self.items[g.start..g.end] {
-                        if mean {
-                            p = m.mean;
-                        } else if !m.same_as_previous {
-                            p = self.pairs_of(m, x);
-                        }
-                        m.row.apply::<RECORD>(&p, (q, v), (force, k), spring_force);
-                    }
+                    self.group_forces::<RECORD>(g, (q, v), mean, (force, k), spring_force)
                 }
                 Run::Planets { sun, first, end } => self.planets_forces::<RECORD>(
                     (sun, first, end),
@@ -431,6 +421,29 @@ impl MeshLookup {
                     (spring_force, lanes),
                 ),
             }
+        }
+    }
+
+    /// `add_forces` of group `g`, mesh by mesh.
+    #[inline(always)]
+    fn group_forces<const RECORD: bool>(
+        &self,
+        g: usize,
+        (q, v): (&[f64; CAPACITY], &[f64; CAPACITY]),
+        mean: bool,
+        (force, k): (&mut [f64; CAPACITY], &mut [f64; CAPACITY]),
+        spring_force: &mut [f64; CAPACITY],
+    ) {
+        let g = &self.groups[g];
+        let x = g.scale * (q[usize::from(g.plus)] - q[usize::from(g.minus)]);
+        let mut p = [0.0; 2 * crate::stiffness::contact::SLOTS];
+        for m in &self.items[g.start..g.end] {
+            if mean {
+                p = m.mean;
+            } else if !m.same_as_previous {
+                p = self.pairs_of(m, x);
+            }
+            m.row.apply::<RECORD>(&p, (q, v), (force, k), spring_force);
         }
     }
 
@@ -558,17 +571,8 @@ mod tests {
         (force, k): (&mut [f64; CAPACITY], &mut [f64; CAPACITY]),
         out: &mut [f64; CAPACITY],
     ) {
-        for g in &l.groups {
-            let x = g.scale * (q[usize::from(g.plus)] - q[usize::from(g.minus)]);
-            let mut p = [0.0; 2 * crate::stiffness::contact::SLOTS];
-            for m in &l.items[g.start..g.end] {
-                if mean {
-                    p = m.mean;
-                } else if !m.same_as_previous {
-                    p = l.pairs_of(m, x);
-                }
-                m.row.apply::<RECORD>(&p, (q, v), (force, k), out);
-            }
+        for g in 0..l.groups.len() {
+            l.group_forces::<RECORD>(g, (q, v), mean, (force, k), out);
         }
     }
 

@@ -167,9 +167,9 @@ struct Bands {
     stop: f64,
 }
 
-/// Stage `j` of the chain `factors` for `per_step` input samples per step: its input rate
-/// (samples per step) and its bands in cycles per input sample.
-fn stage_bands(per_step: usize, factors: &[usize], j: usize) -> (usize, Bands) {
+/// Stage `j` of the chain `factors` for `per_step` input samples per step: its bands in cycles
+/// per input sample.
+fn stage_bands(per_step: usize, factors: &[usize], j: usize) -> Bands {
     let rate = per_step / factors[..j].iter().product::<usize>();
     let out = rate / factors[j];
     let stop = if j + 1 == factors.len() {
@@ -177,11 +177,10 @@ fn stage_bands(per_step: usize, factors: &[usize], j: usize) -> (usize, Bands) {
     } else {
         out as f64 - STOPBAND_EDGE
     };
-    let bands = Bands {
+    Bands {
         pass: PASSBAND_EDGE / rate as f64,
         stop: stop / rate as f64,
-    };
-    (rate, bands)
+    }
 }
 
 /// Kaiser's length rule for the bands (with `MARGIN_DB`), as a half length.
@@ -253,7 +252,7 @@ fn aligned(per_step: usize, factors: &[usize], least: &[usize]) -> (Vec<usize>, 
 /// Multiplies per step of a chain (per channel), by the cost model.
 fn cost(per_step: usize, factors: &[usize]) -> f64 {
     let least: Vec<usize> = (0..factors.len())
-        .map(|j| kaiser_half(&stage_bands(per_step, factors, j).1))
+        .map(|j| kaiser_half(&stage_bands(per_step, factors, j)))
         .collect();
     let (halves, _) = aligned(per_step, factors, &least);
     let mut inputs = per_step;
@@ -395,7 +394,7 @@ impl Design {
 /// bands at no length tried.
 fn chain(per_step: usize, factors: &[usize]) -> Option<(Vec<Stage>, usize)> {
     let bands: Vec<Bands> = (0..factors.len())
-        .map(|j| stage_bands(per_step, factors, j).1)
+        .map(|j| stage_bands(per_step, factors, j))
         .collect();
     let mut least: Vec<usize> = bands.iter().map(kaiser_half).collect();
     let mut taps: Vec<Vec<f64>> = Vec::with_capacity(factors.len());
