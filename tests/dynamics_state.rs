@@ -94,16 +94,14 @@ fn released(m: &mut Model) -> State {
 fn separating_contacts_keep_the_energy_within_a_thousandth() {
     // The released gearbox with the default backlash rattles: meshes let go (zero force) and
     // hit their rear flanks (negative force). The contact forces are those of a potential
-    // (1/2 k max(0, d)^2 front, 1/2 k min(0, d + b)^2 rear), so the energy departs only by the
-    // scheme's error; at the default step itself the undamped rattle is not conserved
-    // (docs/validation.md): each change of contact switches the linear system the step
-    // integrates, and near the stability limit that feeds energy into the stiffest modes,
-    // which the default damping removes. Measured over 0.05 s at a twentieth, a fortieth and
-    // an eightieth of the internal step: 3.8e-4, 2.6e-4, 1.1e-4 (the carriers with their pins;
-    // 9.3e-4, 1.2e-4, 1.6e-4 with the plates alone). The error does not fall as the square of
-    // the step below a twentieth of it: it levels off near 1.3e-4 of the energy (1.34e-4 at a
-    // hundred-and-sixtieth, both carrier inertias), so the test asks for the bound, not for
-    // second order (what leaves that floor is open: docs/validation.md).
+    // (1/2 k max(0, d)^2 front, 1/2 k min(0, d + b)^2 rear); at the default step itself the
+    // undamped rattle is not conserved (docs/validation.md): each change of contact switches
+    // the linear system the step integrates, and near the stability limit that feeds energy
+    // into the stiffest modes, which the default damping removes. Measured over 0.05 s at a
+    // twentieth, a fortieth and an eightieth of the internal step: 3.8e-4, 2.6e-4, 1.1e-4. The
+    // departure levels off near 1e-4 below a twentieth: that floor is the work of the
+    // rotating-frame terms the equations leave out, not the scheme's error
+    // (`the_rattles_energy_balance_closes_with_the_neglected_frame_work`).
     for fraction in [0.05, 0.025, 0.0125] {
         let mut m = free_model_with(fraction, None);
         let s = released(&mut m);
@@ -120,15 +118,88 @@ fn separating_contacts_keep_the_energy_within_a_thousandth() {
     }
 }
 
+/// Over `duration`, one internal step per call: the largest relative departure of the energy
+/// from its start, and the largest once the work of the neglected rotating-frame terms
+/// (`Model::neglected_frame_power`, trapezoidal rule on every step) is taken off.
+fn energy_balance(m: &mut Model, mut s: State, duration: f64) -> (f64, f64) {
+    let free = Inputs {
+        input_speed: 0.0,
+        input_torque: 0.0,
+        load_torque: 0.0,
+        input_torque_slope: 0.0,
+        load_torque_slope: 0.0,
+    };
+    // Just under the internal step, so that each call takes exactly one substep.
+    let h = m.internal_step() * (1.0 - 1e-9);
+    let e = m.energy(&s);
+    let e0 = e.kinetic + e.elastic;
+    let mut out = m.new_outputs();
+    let (mut work, mut departure, mut residual) = (0.0_f64, 0.0_f64, 0.0_f64);
+    let mut p0 = m.neglected_frame_power(&s);
+    for _ in 0..(duration / h) as usize {
+        m.advance(&mut s, &free, h, &mut out).unwrap();
+        let p1 = m.neglected_frame_power(&s);
+        work += 0.5 * h * (p0 + p1);
+        p0 = p1;
+        let e = m.energy(&s);
+        let change = e.kinetic + e.elastic - e0;
+        departure = departure.max((change / e0).abs());
+        residual = residual.max(((change - work) / e0).abs());
+    }
+    (departure, residual)
+}
+
+#[test]
+fn the_rattles_energy_balance_closes_with_the_neglected_frame_work() {
+    // The equations neglect the products of small translations with the carrier's angular
+    // acceleration (docs/dynamics.md), while `Model::energy` is the exact rotating-frame energy.
+    // In the free rattle the carriers swing through the backlash, and the work of those terms
+    // is the floor of about 1e-4 that the departure keeps at any step. With that work taken
+    // off, what is left is the scheme's error, and it falls with the step. Measured over
+    // 0.05 s, residual (departure) at a tenth, twentieth, fortieth, eightieth, 160th, 320th and
+    // 640th of the internal step: 1.6e-3 (1.7e-3), 4.0e-4 (3.3e-4), 1.7e-4 (7.8e-5), 3.2e-5
+    // (1.0e-4), 5.2e-6 (1.2e-4), 2.7e-6 (1.1e-4), 4.8e-7 (1.6e-4): every fourfold shorter step
+    // cut the residual 10-32 times (second order, through the contact changes), while the
+    // departure stayed near 1e-4. A heavier carrier confirms the cause: with 100 times the
+    // plate thickness the departure itself is 3.5e-5, 3.7e-6 and 1.4e-6 at a twentieth, an
+    // eightieth and a 320th. Bounds: the 320th's residual below a quarter of the 80th's (faster
+    // than first order; measured 0.083), below 1e-5 (measured 2.7e-6), and the departure there
+    // more than 10 times its residual (measured 40: the floor is the neglected work).
+    let balance = |fraction: f64| {
+        let mut m = free_model_with(fraction, None);
+        let s = released(&mut m);
+        energy_balance(&mut m, s, 0.05)
+    };
+    let (departure_80, residual_80) = balance(0.0125);
+    let (departure_320, residual_320) = balance(0.003125);
+    println!(
+        "step / 80: departure {departure_80:.3e}, residual {residual_80:.3e}; step / 320: \
+         departure {departure_320:.3e}, residual {residual_320:.3e}"
+    );
+    assert!(
+        residual_320 < 0.25 * residual_80,
+        "the residual does not fall with the step: {residual_80:.3e} -> {residual_320:.3e}"
+    );
+    assert!(
+        residual_320 < 1e-5,
+        "residual {residual_320:.3e} at a 320th of the step"
+    );
+    assert!(
+        departure_320 > 10.0 * residual_320,
+        "the departure {departure_320:.3e} is not the neglected work (residual {residual_320:.3e})"
+    );
+}
+
 #[test]
 fn free_vibration_conserves_energy() {
     // Released from the static deflection under 100 N.m of brake torque (every mesh, bearing and
     // shaft loaded), at rest, for 0.1 s: 50 stage-1 mesh periods at 30 Hz input, thousands of
     // periods of the highest modes. Velocity Verlet conserves a nearby energy; the measured one
     // oscillates by O((w h)^2) of the share in the modes w near the stability limit. Measured:
-    // 2.6e-5 at the default internal step (w_max h = 1.5), 2.6e-7 at a tenth of it (the
-    // h^2 scaling of the scheme, no drift): the equations conserve energy (no sign error in the
-    // springs, the mass coupling or the rotating-frame terms). Tolerances: 4x the measured.
+    // 3.8e-5 at the default internal step (w_max h = 1.5), 4.2e-7 at a tenth of it (the
+    // h^2 scaling of the scheme, no drift; 2.6e-5 and 2.6e-7 before the carriers carried their
+    // pins): the equations conserve energy (no sign error in the springs, the mass coupling or
+    // the rotating-frame terms). Tolerances: 2.4-2.6x the measured.
     // With no backlash each mesh is a linear spring through zero (its rear flanks take over
     // where the front flanks let go), as the model's meshes were before the contact model.
     for (fraction, tol) in [(1.0, 1e-4), (0.1, 1e-6)] {

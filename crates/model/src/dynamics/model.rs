@@ -412,6 +412,33 @@ impl Model {
         }
     }
 
+    /// Power, W, that the rotating-frame terms the equations of motion leave out feed into the
+    /// exact energy of `energy` (docs/dynamics.md, "Kinetic energy and mass matrix"): for a
+    /// body of mass m translating by (x, y) in the frame of a carrier turning at w, pin radius R
+    /// (0 for a central member), the exact Lagrange equations minus the model's leave
+    /// N_x = -m w' y, N_y = m w' x and, on the carrier,
+    /// N_c = m [x y'' - y x'' + w' (x^2 + y^2 + 2 R x) + 2 w (x x' + y y')],
+    /// so along the model's motion dE/dt = sum (x' N_x + y' N_y + w N_c) with no damping and no
+    /// external torque. Read from the state's q, v and a (the accelerations of its last step):
+    /// the energy tests integrate it to separate this modelling choice from the scheme's error.
+    pub fn neglected_frame_power(&self, state: &State) -> f64 {
+        let (q, v, a) = (&state.q, &state.v, &state.a);
+        let mut power = 0.0;
+        for fr in &self.rhs.asm.frames {
+            let (w, dw) = (v[fr.carrier], a[fr.carrier]);
+            for b in &fr.bodies {
+                let (x, y) = (q[b.x], q[b.y]);
+                let (vx, vy) = (v[b.x], v[b.y]);
+                let (ax, ay) = (a[b.x], a[b.y]);
+                let on_carrier = x * ay - y * ax
+                    + dw * (x * x + y * y + 2.0 * b.radius * x)
+                    + 2.0 * w * (x * vx + y * vy);
+                power += b.mass * (dw * (x * vy - y * vx) + w * on_carrier);
+            }
+        }
+        power
+    }
+
     /// Outputs sized for this model.
     pub fn new_outputs(&self) -> Outputs {
         let meshes = self.rhs.asm.meshes.len();
