@@ -38,6 +38,15 @@ fn free_model(step_fraction: f64) -> Model {
     free_model_with(step_fraction, Some(0.0))
 }
 
+/// No drive torque, no brake: the released gearbox is a free system.
+const FREE: Inputs = Inputs {
+    input_speed: 0.0,
+    input_torque: 0.0,
+    load_torque: 0.0,
+    input_torque_slope: 0.0,
+    load_torque_slope: 0.0,
+};
+
 /// Largest relative departure of the total energy from its start over `duration`, and the
 /// smallest and largest mesh force met.
 fn energy_drift(m: &mut Model, s: State, duration: f64) -> (f64, f64) {
@@ -46,20 +55,13 @@ fn energy_drift(m: &mut Model, s: State, duration: f64) -> (f64, f64) {
 }
 
 fn energy_drift_and_forces(m: &mut Model, mut s: State, duration: f64) -> (f64, f64, [f64; 2]) {
-    let free = Inputs {
-        input_speed: 0.0,
-        input_torque: 0.0,
-        load_torque: 0.0,
-        input_torque_slope: 0.0,
-        load_torque_slope: 0.0,
-    };
     let e = m.energy(&s);
     let e0 = e.kinetic + e.elastic;
     let mut out = m.new_outputs();
     let mut worst: f64 = 0.0;
     let mut forces = [f64::INFINITY, f64::NEG_INFINITY];
     for _ in 0..(duration / STEP) as usize {
-        m.advance(&mut s, &free, STEP, &mut out).unwrap();
+        m.advance(&mut s, &FREE, STEP, &mut out).unwrap();
         let e = m.energy(&s);
         worst = worst.max(((e.kinetic + e.elastic) / e0 - 1.0).abs());
         for &f in &out.mesh_force {
@@ -122,13 +124,6 @@ fn separating_contacts_keep_the_energy_within_a_thousandth() {
 /// from its start, and the largest once the work of the neglected rotating-frame terms
 /// (`Model::neglected_frame_power`, trapezoidal rule on every step) is taken off.
 fn energy_balance(m: &mut Model, mut s: State, duration: f64) -> (f64, f64) {
-    let free = Inputs {
-        input_speed: 0.0,
-        input_torque: 0.0,
-        load_torque: 0.0,
-        input_torque_slope: 0.0,
-        load_torque_slope: 0.0,
-    };
     // Just under the internal step, so that each call takes exactly one substep.
     let h = m.internal_step() * (1.0 - 1e-9);
     let e = m.energy(&s);
@@ -137,7 +132,7 @@ fn energy_balance(m: &mut Model, mut s: State, duration: f64) -> (f64, f64) {
     let (mut work, mut departure, mut residual) = (0.0_f64, 0.0_f64, 0.0_f64);
     let mut p0 = m.neglected_frame_power(&s);
     for _ in 0..(duration / h) as usize {
-        m.advance(&mut s, &free, h, &mut out).unwrap();
+        m.advance(&mut s, &FREE, h, &mut out).unwrap();
         let p1 = m.neglected_frame_power(&s);
         work += 0.5 * h * (p0 + p1);
         p0 = p1;
