@@ -62,8 +62,8 @@ const EDGE_MARGIN_DB: f64 = 0.5;
 /// Lengthenings of one stage before it is given up (the rule is within about 1 dB; the 53-tap
 /// design of one substep per step needs one step more).
 const MAX_TRIES: usize = 16;
-/// Longest stage checked on a dense grid (`stage_taps`: 8 L points of L / 2 products each, about
-/// 30 ms at this length).
+/// Longest stage checked on a dense grid (`stage_taps`: at least 8 L points by an FFT, about 2 ms
+/// at this length; 30 ms by the cosine sums before, which set the bound).
 const GRID_CHECK_TAPS: usize = 2048;
 /// Most FIR stages (a bound on the search of factorisations; more were not tried).
 pub const MAX_STAGES: usize = 3;
@@ -206,7 +206,8 @@ fn stage_taps(len: usize, bands: &Bands) -> Option<Vec<f64>> {
         return None;
     }
     if len <= GRID_CHECK_TAPS {
-        let points = 8 * len;
+        // At least 8 L points, a power of two so that the FFT of the grid is radix-2.
+        let points = (8 * len).next_power_of_two();
         let a = kaiser::amplitude_grid(&taps, points);
         let f = |k: usize| 0.5 * k as f64 / points as f64;
         let (mut pass, mut stop, mut all) = (0.0f64, 0.0f64, 0.0f64);

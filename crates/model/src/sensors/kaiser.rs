@@ -59,25 +59,26 @@ pub fn amplitude(taps: &[f64], f: f64) -> f64 {
 }
 
 /// The amplitude of symmetric taps of odd length at `points` + 1 frequencies k / (2 points),
-/// k = 0 ..= points, cycles per sample: A(w) = t_c + 2 sum_k t_{c+k} cos(k w) by Clenshaw's
-/// recurrence (one cosine per frequency, not per tap).
+/// k = 0 ..= points, cycles per sample: the DFT of length 2 points of the taps placed around
+/// index 0 (the centre tap at 0, tap c + j at j and at -j modulo the length; taps beyond the
+/// length fold onto it, which is what sampling the spectrum at these frequencies does), whose
+/// result is the real zero-phase amplitude A(w) = t_c + 2 sum_j t_{c+j} cos(j w). By the
+/// `rustfft` crate: O(points log points) instead of points x len / 2 products of a cosine sum
+/// (Clenshaw's recurrence before), 3.5 M instructions instead of 34.6 M for the check of the
+/// 885-tap design of 17 substeps per step (docs/performance.md, "The filter design").
 pub fn amplitude_grid(taps: &[f64], points: usize) -> Vec<f64> {
+    use rustfft::{num_complex::Complex, FftPlanner};
+    let size = 2 * points.max(1);
     let c = taps.len() / 2;
-    (0..=points)
-        .map(|k| {
-            let w = PI * k as f64 / points as f64;
-            let x2 = 2.0 * w.cos();
-            // A = sum_k a_k cos(k w), a_0 = t_c, a_k = 2 t_{c+k}: b_k = a_k + x2 b_{k+1} - b_{k+2}
-            // from k = M down to 1, then A = a_0 + b_1 cos w - b_2.
-            let (mut b1, mut b2) = (0.0, 0.0);
-            for t in taps[c + 1..].iter().rev() {
-                let b0 = 2.0 * t + x2 * b1 - b2;
-                b2 = b1;
-                b1 = b0;
-            }
-            taps[c] + 0.5 * x2 * b1 - b2
-        })
-        .collect()
+    let mut buf = vec![Complex::new(0.0, 0.0); size];
+    for (i, t) in taps.iter().enumerate() {
+        // (i - c) modulo size, without a negative intermediate.
+        let j = (i % size + size - c % size) % size;
+        buf[j].re += t;
+    }
+    FftPlanner::new().plan_fft_forward(size).process(&mut buf);
+    buf.truncate(points + 1);
+    buf.into_iter().map(|z| z.re).collect()
 }
 
 #[cfg(test)]
@@ -86,10 +87,22 @@ mod tests {
 
     #[test]
     fn the_grid_amplitude_is_the_cosine_sum() {
-        let taps = [0.1, -0.2, 0.35, 0.5, 0.35, -0.2, 0.1];
-        for (k, a) in amplitude_grid(&taps, 40).iter().enumerate() {
-            let f = 0.5 * k as f64 / 40.0;
-            assert!((a - amplitude(&taps, f)).abs() < 1e-14, "k = {k}");
+        // A short filter on a fine grid, a long design on its own grid (8 L points, as the
+        // checks use it), and taps longer than the grid (folded in time).
+        let short = [0.1, -0.2, 0.35, 0.5, 0.35, -0.2, 0.1];
+        let long = lowpass(885, 0.5 / 17.0, beta_for(80.5));
+        for (taps, points) in [(&short[..], 40), (&long[..], 8 * 885), (&short[..], 2)] {
+            let grid = amplitude_grid(taps, points);
+            assert_eq!(grid.len(), points + 1);
+            for (k, a) in grid.iter().enumerate() {
+                let f = 0.5 * k as f64 / points as f64;
+                let exact = amplitude(taps, f);
+                assert!(
+                    (a - exact).abs() < 1e-13,
+                    "{} taps, k = {k}: {a} against {exact}",
+                    taps.len()
+                );
+            }
         }
     }
 
