@@ -8,7 +8,7 @@ mod dynamics_common;
 
 use dynamics_common::{inputs, STEP};
 use gearbox_model::description::{CrackLevel, GearboxDescription, ToothModification};
-use gearbox_model::dynamics::{Model, ModelOptions, StepError, STEP_SAFETY};
+use gearbox_model::dynamics::{Inputs, Model, ModelOptions, StepError, STEP_SAFETY};
 
 fn damped(z: f64) -> Model {
     damped_with(z, ToothModification::default())
@@ -104,5 +104,63 @@ fn a_step_beyond_the_stability_limit_is_unstable() {
                  got {other:?}"
             ),
         }
+    }
+}
+
+#[test]
+fn without_any_damping_the_step_diverges_and_the_error_says_why() {
+    // Every damping ratio 0 (meshes, bearings, shafts, modal), the FMU's default brake torque
+    // at 30 Hz input. Leapfrog is marginally stable on each linear system the contacts switch
+    // between, and with nothing to damp it the error of the switching grows: measured, the
+    // flexible model diverges at 0.44 s at its internal step, 0.48, 0.90, 1.63 and 2.98 s at
+    // 0.9, 0.8, 0.7 and 0.6 of it, and runs 5 s at half of it (the rigid one at 0.20 s, and
+    // 4.7 s at half the step): a weak numerical instability, later the shorter the step, not
+    // the gearbox's physics. A damping ratio of 0.001 (or 0.003, 0.01, 0.03) on the meshes,
+    // bearings and shafts runs 2 s at the internal step.
+    let load = Inputs {
+        load_torque: 274.2857142857143,
+        ..inputs()
+    };
+    let run_for = |z: f64, step_fraction: f64, seconds: f64| -> Result<(), StepError> {
+        let mut m = damped(z);
+        let h = m.internal_step() * step_fraction;
+        m.set_internal_step(h).unwrap();
+        let mut state = m.initial_state(&load);
+        let mut out = m.new_outputs();
+        for _ in 0..(seconds / STEP).round() as usize {
+            m.advance(&mut state, &load, STEP, &mut out)?;
+        }
+        Ok(())
+    };
+    match run_for(0.0, 1.0, 1.0) {
+        Err(e @ StepError::Diverged { undamped: true, .. }) => {
+            let text = e.to_string();
+            println!("{text}");
+            assert!(
+                text.contains("every damping ratio of this gearbox is 0"),
+                "{text}"
+            );
+        }
+        other => panic!("undamped at the internal step: expected a divergence, got {other:?}"),
+    }
+    run_for(0.0, 0.5, 1.0).expect("undamped at half the internal step");
+    run_for(0.001, 1.0, 1.0).expect("damping ratio 0.001 at the internal step");
+    // A damped model that diverges (an absurd load) does not blame the damping.
+    let mut m = damped(0.05);
+    let absurd = Inputs {
+        load_torque: 1e7,
+        ..inputs()
+    };
+    let mut state = m.initial_state(&absurd);
+    let mut out = m.new_outputs();
+    match m.advance(&mut state, &absurd, STEP, &mut out) {
+        Err(
+            e @ StepError::Diverged {
+                undamped: false, ..
+            },
+        ) => {
+            assert!(!e.to_string().contains("damping ratio"), "{e}");
+        }
+        other => panic!("absurd load: expected a divergence, got {other:?}"),
     }
 }

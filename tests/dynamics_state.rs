@@ -285,7 +285,7 @@ fn an_unstable_step_is_reported_as_divergence() {
         }
     }
     match result {
-        Err(StepError::Diverged { time, cause }) => {
+        Err(StepError::Diverged { time, cause, .. }) => {
             println!("diverged at {time} s: {cause}");
             assert!(time > 0.0);
             // The message names the body or spring, never a coordinate number (issue 16).

@@ -63,8 +63,15 @@ pub enum ModelError {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StepError {
     /// The state left the physics; it was put back as it was before the step.
-    #[error("the integration diverged at t = {time} s: {cause}")]
-    Diverged { time: f64, cause: Divergence },
+    #[error("the integration diverged at t = {time} s: {cause}{}", undamped_hint(*.undamped))]
+    Diverged {
+        time: f64,
+        cause: Divergence,
+        /// Every element damper and every modal damper of the model is zero: with nothing to
+        /// damp it, the explicit step's weak instability under the meshes' changing contact
+        /// grows (docs/dynamics.md, "Without any damping"), and the message says so.
+        undamped: bool,
+    },
     /// The communication step is not positive and finite.
     #[error("the communication step must be positive and finite, got {step} s")]
     BadStep { step: f64 },
@@ -117,4 +124,16 @@ pub enum Divergence {
         speed: f64,
         limit: f64,
     },
+}
+
+/// What a divergence of a model without any damping adds to its message.
+fn undamped_hint(undamped: bool) -> &'static str {
+    if undamped {
+        " (every damping ratio of this gearbox is 0: without damping the explicit step is only \
+         marginally stable while the meshes' contacts change; a damping ratio of 0.001 for the \
+         meshes, bearings and shafts was enough for the paper's gearbox, docs/dynamics.md \
+         \"Without any damping\")"
+    } else {
+        ""
+    }
 }

@@ -157,6 +157,11 @@ impl ModalDampers {
         })
     }
 
+    /// Whether any mode is damped (a block with a coefficient).
+    pub fn damps_any(&self) -> bool {
+        self.blocks.iter().any(|b| b.c.iter().any(|&c| c != 0.0))
+    }
+
     /// Adds the modal damping forces -C_modal v to `force`.
     #[inline]
     pub fn add_forces(&self, v: &[f64; CAPACITY], force: &mut [f64; CAPACITY]) {

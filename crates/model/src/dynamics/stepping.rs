@@ -103,7 +103,13 @@ impl Model {
             let time = state.time + h;
             self.saved.restore(state);
             self.sensors.abort(&mut state.sensors);
-            return Err(StepError::Diverged { time, cause });
+            let undamped =
+                !self.rhs.modal.damps_any() && self.rhs.asm.springs.c.iter().all(|&c| c == 0.0);
+            return Err(StepError::Diverged {
+                time,
+                cause,
+                undamped,
+            });
         }
         state.time += h;
         state.drive_angle = state.q[drive];
