@@ -11,8 +11,8 @@ J. Sound Vib. 144(1), 1991). Steps:
 1. run the FMU at the rig's 10240 Hz; read the anti-aliased `carrier1_angular_acceleration`, its
    `antialias_delay`, and the tachometer angles `input_shaft_angle` (the sun's drive end) and
    `carrier1_angle`;
-2. shift the filtered signal back by `antialias_delay` (27 samples at 1/10240 s), so that it lines up with
-   the angles;
+2. shift the filtered signal back by `antialias_delay` (27 samples at 1/10240 s), so that it
+   lines up with the angles;
 3. the relative angle phi = unwrap(input_shaft_angle) - unwrap(carrier1_angle); resample the
    signal on a grid of POINTS per relative revolution: first 8 times finer in time (polyphase,
    exact for a signal band-limited as the filtered output is), then by cubic splines in phi

@@ -9,10 +9,10 @@ The FMU is stepped at the analysis rate, h = 1/fs, and its anti-aliased outputs 
 carrier accelerations and the housing sensors go through the FMU's own anti-alias low-pass on its
 internal substeps (docs/sensors.md: passband to 0.4 fs, 80 dB from 0.5 fs up), so the samples at
 fs are alias-free with no oversampling here. That filter is linear-phase with a group delay of
-`antialias_delay` (27 steps at 1/10240 s, 28 at 1/20480 s, read from the FMU after the first step): the run
-goes on for that many steps after the analysed window, and each filtered output is taken that
-many samples later than the point outputs (shaft speeds and torques), so that every analysed
-sample of every output belongs to the same instant, t = (n_discard + 1 + i) / fs.
+`antialias_delay` (27 steps at 1/10240 s, 28 at 1/20480 s, read from the FMU after the first
+step): the run goes on for that many steps after the analysed window, and each filtered output
+is taken that many samples later than the point outputs (shaft speeds and torques), so that
+every analysed sample of every output belongs to the same instant, t = (n_discard + 1 + i) / fs.
 
 Two drivers, both fixed-step co-simulation at h:
 - "slave": instantiation and setup through fmpy's FMU2Slave; the step loop calls the FMU's

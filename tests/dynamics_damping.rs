@@ -33,11 +33,16 @@ fn omega_max(m: &Model) -> f64 {
 
 /// Runs `steps` communication steps; the first error, if any, else the smallest mesh force met.
 fn run(m: &mut Model, steps: usize) -> Result<f64, StepError> {
-    let mut state = m.initial_state(&inputs());
+    run_with(m, &inputs(), steps)
+}
+
+/// `run` with `inputs` held.
+fn run_with(m: &mut Model, inputs: &Inputs, steps: usize) -> Result<f64, StepError> {
+    let mut state = m.initial_state(inputs);
     let mut out = m.new_outputs();
     let mut least = f64::INFINITY;
     for _ in 0..steps {
-        m.advance(&mut state, &inputs(), STEP, &mut out)?;
+        m.advance(&mut state, inputs, STEP, &mut out)?;
         least = out.mesh_force.iter().fold(least, |a, &f| a.min(f));
     }
     assert!(out
@@ -125,12 +130,7 @@ fn without_any_damping_the_step_diverges_and_the_error_says_why() {
         let mut m = damped(z);
         let h = m.internal_step() * step_fraction;
         m.set_internal_step(h).unwrap();
-        let mut state = m.initial_state(&load);
-        let mut out = m.new_outputs();
-        for _ in 0..(seconds / STEP).round() as usize {
-            m.advance(&mut state, &load, STEP, &mut out)?;
-        }
-        Ok(())
+        run_with(&mut m, &load, (seconds / STEP).round() as usize).map(|_| ())
     };
     match run_for(0.0, 1.0, 1.0) {
         Err(e @ StepError::Diverged { undamped: true, .. }) => {

@@ -167,7 +167,8 @@ def test_the_delay_output_states_whole_steps(case):
 
 def test_the_filtered_output_is_the_reference_delayed(case):
     """Shifted back by antialias_delay (27 or 28 samples), the filtered output equals the
-    same-step reference's band below 0.4 / h (where the filter's gain is 1 within 0.002 dB) within 1 % of its RMS."""
+    same-step reference's band below 0.4 / h (where the filter's gain is 1 within 0.002 dB) within
+    1 % of its RMS."""
     fs, h, r, _, _, (_, ref) = case
     x = r["carrier1_angular_acceleration"]
     k = int(round(r["antialias_delay"][1] / h))

@@ -115,7 +115,8 @@ pub struct Outputs {
     /// for the step (passband to 0.4 / h, 80 dB from 0.5 / h up; `crate::sensors`), rad/s^2:
     /// the value `antialias_delay` before the end of the step.
     pub carrier_antialiased_angular_acceleration: Vec<f64>,
-    /// Group delay of the anti-alias low-pass, s (26-29 steps of h up to 1024 substeps; 27 at 1/10240 s for the paper gearbox: docs/sensors.md).
+    /// Group delay of the anti-alias low-pass, s (26-29 steps of h up to 1024 substeps; 27 at
+    /// 1/10240 s for the paper gearbox: docs/sensors.md).
     pub antialias_delay: f64,
     /// Each stage's housing sensor signal through the anti-alias low-pass (`sensors::housing`:
     /// the stage's ring-planet mesh forces weighted by the planet-pass window), N.

@@ -193,7 +193,7 @@ fn kaiser_half(bands: &Bands) -> usize {
 /// The Kaiser-window taps of `len` for the bands, if they meet them. Checked on a grid of 8 L
 /// points over [0, 0.5] (16 per sidelobe) up to `GRID_CHECK_TAPS`: the stopband at most the
 /// floor, and no gain anywhere above the passband's peak (so a stage's transition band never
-/// lifts what a later stage stops); longer ones (single stages of primes n from 53 up) at their
+/// lifts what a later stage stops); longer ones (single stages of primes n from 41 up) at their
 /// stopband edge alone, where the window method's error peaks for long windows. Short windows
 /// fall short of Kaiser's rule (one substep per step: 53 taps, 78.4 dB at the edge) and get
 /// longer.
@@ -379,7 +379,7 @@ impl Design {
             .sum()
     }
 
-    /// The chain in words, for the log: "41 taps / 5, 157 taps / 3" (each stage's taps and
+    /// The chain in words, for the log: "41 taps / 5, 155 taps / 3" (each stage's taps and
     /// decimation factor).
     pub fn describe(&self) -> String {
         let stages: Vec<String> = self

@@ -609,8 +609,8 @@ mod tests {
         }
     }
 
-    /// After any number of substeps (a step's count or not), a step's pushes are undone
-    /// exactly, for single-stage, multistage and pre-integrated designs.
+    /// After three steps' substeps, a step's pushes are undone exactly, for single-stage,
+    /// multistage and pre-integrated designs.
     #[test]
     fn undo_restores_the_history_exactly() {
         for (n, channels) in [(15, 2), (15, 5), (17, 2), (30, 4), (1024, 2), (1100, 5)] {
